@@ -123,8 +123,8 @@ struct Subdivision {
   bool run(double a, double b, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, int depth) const {
     double deviation = 0.0;
     for (const double f : {0.25, 0.5, 0.75}) {
-      deviation = std::max(deviation,
-                           distance_to_segment(evaluate_bspline(order, knots, points, a + f * (b - a)), pa, pb));
+      deviation =
+          std::max(deviation, distance_to_segment(evaluate_bspline(order, knots, points, a + f * (b - a)), pa, pb));
     }
     if (deviation < tolerance) {
       if (out.size() >= max_points) return false;
@@ -155,7 +155,8 @@ bool linearize_bspline(int order, const std::vector<double>& knots, const std::v
     // uneven parametrisation).
     double length = 0.0;
     for (int j = k - p; j < k; ++j) length += (points[j + 1] - points[j]).norm();
-    const int max_depth = std::clamp(static_cast<int>(std::ceil(std::log2(std::max(length / tolerance, 1.0)))) + 8, 8, 48);
+    const int max_depth =
+        std::clamp(static_cast<int>(std::ceil(std::log2(std::max(length / tolerance, 1.0)))) + 8, 8, 48);
     const Eigen::Vector3d pa = evaluate_bspline(order, knots, points, a);
     const Eigen::Vector3d pb = k == n - 1 ? points.back() : evaluate_bspline(order, knots, points, b);
     const Subdivision s{order, knots, points, tolerance, max_depth, limit, out};
@@ -177,7 +178,8 @@ ClsfReader::ClsfReader(const std::string& path, ClsfOptions options) : path_(pat
   if (!(options_.nurbs_tolerance >= 1e-6 && options_.nurbs_tolerance <= 100.0)) {
     std::fclose(file_);
     file_ = nullptr;
-    throw InputError(path + ": NURBS tolerance " + short_number(options_.nurbs_tolerance) + " mm: outside 1e-06 .. 100 mm");
+    throw InputError(path + ": NURBS tolerance " + short_number(options_.nurbs_tolerance) +
+                     " mm: outside 1e-06 .. 100 mm");
   }
   buffer_.resize(kBufferSize);
   scratch_.args.reserve(16);
@@ -210,11 +212,12 @@ bool ClsfReader::read_physical_line(std::string& out) {
     }
     const char* start = buffer_.data() + begin_;
     const void* nl = std::memchr(start, '\n', end_ - begin_);
-    const std::size_t n = nl != nullptr ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : end_ - begin_;
+    const std::size_t n =
+        nl != nullptr ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : end_ - begin_;
     if (out.size() + n > kMaxClsfStatement) {
       out.append(start, std::min<std::size_t>(n, 64));
-      fail(line_ + 1, "CLSF", "line longer than " + std::to_string(kMaxClsfStatement) + " bytes: '" + excerpt(out) +
-                                  "'");
+      fail(line_ + 1, "CLSF",
+           "line longer than " + std::to_string(kMaxClsfStatement) + " bytes: '" + excerpt(out) + "'");
     }
     out.append(start, n);
     if (nl != nullptr) {
@@ -248,8 +251,9 @@ bool ClsfReader::read_statement(std::string& statement, long& first_line) {
     const bool continued = physical_[e - 1] == '$';
     if (continued) --e;
     if (statement.size() + (e - b) > kMaxClsfStatement) {
-      fail(first_line, "CLSF", "statement longer than " + std::to_string(kMaxClsfStatement) + " bytes: '" +
-                                   excerpt(statement.empty() ? physical_.substr(b, 64) : statement) + "'");
+      fail(first_line, "CLSF",
+           "statement longer than " + std::to_string(kMaxClsfStatement) + " bytes: '" +
+               excerpt(statement.empty() ? physical_.substr(b, 64) : statement) + "'");
     }
     statement.append(physical_, b, e - b);
     if (continued) {
@@ -259,8 +263,8 @@ bool ClsfReader::read_statement(std::string& statement, long& first_line) {
     return true;
   }
   if (continuing) {
-    fail(std::max(line_, 1L), "CLSF", "the file ends inside the statement continued ('$') from line " +
-                                          std::to_string(first_line) + ": truncated?");
+    fail(std::max(line_, 1L), "CLSF",
+         "the file ends inside the statement continued ('$') from line " + std::to_string(first_line) + ": truncated?");
   }
   return false;
 }
@@ -288,7 +292,8 @@ void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec)
         std::size_t comma = statement.find(',', pos);
         std::size_t ab = pos, ae = comma == std::string::npos ? statement.size() : comma;
         trim_range(statement, ab, ae);
-        if (used == kMaxClsfArgs) fail(line, excerpt(rec.major), "more than " + std::to_string(kMaxClsfArgs) + " arguments");
+        if (used == kMaxClsfArgs)
+          fail(line, excerpt(rec.major), "more than " + std::to_string(kMaxClsfArgs) + " arguments");
         if (used == rec.args.size()) rec.args.emplace_back();
         ClsfArg& arg = rec.args[used++];
         arg.word.assign(statement, ab, ae - ab);
@@ -297,8 +302,8 @@ void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec)
         if (first != last && *first == '+') ++first;
         double v = 0.0;
         const auto res = std::from_chars(first, last, v);
-        arg.is_number = ab != ae && res.ptr == last &&
-                        (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
+        arg.is_number =
+            ab != ae && res.ptr == last && (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
         if (arg.is_number && res.ec == std::errc::result_out_of_range) {
           v = std::strtod(arg.word.c_str(), nullptr);  // +-inf on overflow (rejected later), 0 on underflow
         }
@@ -540,19 +545,32 @@ struct RecordRule {
 
 // GOTO first: it is most of every file.
 constexpr RecordRule kRules[] = {
-    {"GOTO", ClsfKind::kGoto, nullptr},          {"FEDRAT", ClsfKind::kFeedrate, check_feedrate},
-    {"CIRCLE", ClsfKind::kCircle, check_circle}, {"RAPID", ClsfKind::kRapid, check_bare},
-    {"NURBS", ClsfKind::kNurbs, nullptr},        {"FROM", ClsfKind::kFrom, nullptr},
-    {"GOHOME", ClsfKind::kGohome, nullptr},      {"TOOL PATH", ClsfKind::kToolPath, check_tool_path},
-    {"TLDATA", ClsfKind::kTldata, check_tldata}, {"MSYS", ClsfKind::kMsys, check_msys},
-    {"END-OF-PATH", ClsfKind::kEndOfPath, check_bare}, {"LOAD", ClsfKind::kLoadTool, check_load},
-    {"SELECT", ClsfKind::kSelectTool, check_select}, {"SPINDL", ClsfKind::kSpindle, check_spindle},
-    {"CUTCOM", ClsfKind::kCutcom, check_cutcom}, {"COOLNT", ClsfKind::kCoolant, check_coolant},
-    {"CYCLE", ClsfKind::kCycle, check_cycle},    {"OPSTOP", ClsfKind::kOpstop, check_bare},
-    {"STOP", ClsfKind::kStop, check_bare},       {"DELAY", ClsfKind::kDelay, check_delay},
-    {"PPRINT", ClsfKind::kPprint, check_text},   {"INSERT", ClsfKind::kInsert, check_text},
-    {"UNITS", ClsfKind::kUnits, check_units},    {"FINI", ClsfKind::kFini, check_bare},
-    {"KNOT", ClsfKind::kNurbs, check_knot},      {"CNTRL", ClsfKind::kNurbs, check_cntrl},
+    {"GOTO", ClsfKind::kGoto, nullptr},
+    {"FEDRAT", ClsfKind::kFeedrate, check_feedrate},
+    {"CIRCLE", ClsfKind::kCircle, check_circle},
+    {"RAPID", ClsfKind::kRapid, check_bare},
+    {"NURBS", ClsfKind::kNurbs, nullptr},
+    {"FROM", ClsfKind::kFrom, nullptr},
+    {"GOHOME", ClsfKind::kGohome, nullptr},
+    {"TOOL PATH", ClsfKind::kToolPath, check_tool_path},
+    {"TLDATA", ClsfKind::kTldata, check_tldata},
+    {"MSYS", ClsfKind::kMsys, check_msys},
+    {"END-OF-PATH", ClsfKind::kEndOfPath, check_bare},
+    {"LOAD", ClsfKind::kLoadTool, check_load},
+    {"SELECT", ClsfKind::kSelectTool, check_select},
+    {"SPINDL", ClsfKind::kSpindle, check_spindle},
+    {"CUTCOM", ClsfKind::kCutcom, check_cutcom},
+    {"COOLNT", ClsfKind::kCoolant, check_coolant},
+    {"CYCLE", ClsfKind::kCycle, check_cycle},
+    {"OPSTOP", ClsfKind::kOpstop, check_bare},
+    {"STOP", ClsfKind::kStop, check_bare},
+    {"DELAY", ClsfKind::kDelay, check_delay},
+    {"PPRINT", ClsfKind::kPprint, check_text},
+    {"INSERT", ClsfKind::kInsert, check_text},
+    {"UNITS", ClsfKind::kUnits, check_units},
+    {"FINI", ClsfKind::kFini, check_bare},
+    {"KNOT", ClsfKind::kNurbs, check_knot},
+    {"CNTRL", ClsfKind::kNurbs, check_cntrl},
 };
 
 const RecordRule* find_rule(const std::string& major) {
@@ -607,8 +625,9 @@ void ClsfReader::check_structure(const ClsfRecord& rec) {
   if (finished_) fail(rec.line, excerpt(rec.major), "record after FINI (line " + std::to_string(fini_line_) + ")");
   switch (rec.kind) {
     case ClsfKind::kToolPath:
-      if (path_line_ != 0) fail(rec.line, "TOOL PATH", "TOOL PATH/" + excerpt(path_name_) + " (line " +
-                                                            std::to_string(path_line_) + ") has no END-OF-PATH");
+      if (path_line_ != 0)
+        fail(rec.line, "TOOL PATH",
+             "TOOL PATH/" + excerpt(path_name_) + " (line " + std::to_string(path_line_) + ") has no END-OF-PATH");
       path_name_ = rec.text;
       path_line_ = rec.line;
       break;
@@ -617,27 +636,27 @@ void ClsfReader::check_structure(const ClsfRecord& rec) {
       path_line_ = 0;
       break;
     case ClsfKind::kFini:
-      if (path_line_ != 0) fail(rec.line, "FINI", "inside TOOL PATH/" + excerpt(path_name_) + " (line " +
-                                                      std::to_string(path_line_) + "): END-OF-PATH is missing");
+      if (path_line_ != 0)
+        fail(rec.line, "FINI",
+             "inside TOOL PATH/" + excerpt(path_name_) + " (line " + std::to_string(path_line_) +
+                 "): END-OF-PATH is missing");
       finished_ = true;
       fini_line_ = rec.line;
       break;
     case ClsfKind::kGoto:
     case ClsfKind::kGohome:
     case ClsfKind::kNurbs:
-    case ClsfKind::kCircle:
-      ++motions_;
-      break;
-    default:
-      break;
+    case ClsfKind::kCircle: ++motions_; break;
+    default: break;
   }
 }
 
 void ClsfReader::check_complete() const {
   const long last = std::max(line_, 1L);
   if (path_line_ != 0) {
-    fail(last, "CLSF", "the file ends inside TOOL PATH/" + excerpt(path_name_) + " (line " + std::to_string(path_line_) +
-                           "), without END-OF-PATH: truncated?");
+    fail(last, "CLSF",
+         "the file ends inside TOOL PATH/" + excerpt(path_name_) + " (line " + std::to_string(path_line_) +
+             "), without END-OF-PATH: truncated?");
   }
   if (motions_ == 0) fail(last, "CLSF", "no motion in the file (empty, or no GOTO in any TOOL PATH)");
 }
@@ -661,7 +680,8 @@ void ClsfReader::read_nurbs(ClsfRecord& rec) {
     if (sub.major == "KNOT") {
       if (nurbs.points.size() > 1) s.fail("KNOT after CNTRL in one NURBS/ statement");
       if (sub.args.empty()) s.fail("no knot values");
-      if (listed_knots + sub.args.size() > kMaxNurbsKnots) s.fail("more than " + std::to_string(kMaxNurbsKnots) + " knot values in one NURBS/ statement");
+      if (listed_knots + sub.args.size() > kMaxNurbsKnots)
+        s.fail("more than " + std::to_string(kMaxNurbsKnots) + " knot values in one NURBS/ statement");
       for (std::size_t i = 0; i < sub.args.size(); ++i) {
         const double u = s.number(i);
         if (u < nurbs.knots.back()) s.fail("knot values must not decrease (" + excerpt(sub.args[i].word) + ")");
@@ -673,7 +693,9 @@ void ClsfReader::read_nurbs(ClsfRecord& rec) {
     }
     if (sub.major == "CNTRL") {
       s.count(3, 3);
-      if (nurbs.points.size() > listed_knots + 2) s.fail(std::to_string(listed_knots) + " knot values need " + std::to_string(listed_knots + 2) + " CNTRL points, this is one more");
+      if (nurbs.points.size() > listed_knots + 2)
+        s.fail(std::to_string(listed_knots) + " knot values need " + std::to_string(listed_knots + 2) +
+               " CNTRL points, this is one more");
       nurbs.points.push_back(s.point(0));
       continue;
     }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "millcell/clsf.hpp"
@@ -100,13 +101,11 @@ Capsule read_capsule(const detail::TomlReader& r, const Workcell& wc, const toml
 }  // namespace
 
 const char* to_string(Obstacle obstacle) {
-  switch (obstacle) {
-    case Obstacle::kTablePlane: return "table-top plane";
-    case Obstacle::kTableDisk: return "table disk";
-    case Obstacle::kPartBox: return "part box";
-    case Obstacle::kNone: break;
-  }
-  return "nothing";
+  // Indexed by the obstacles' values (0, 1, 2: collision.hpp); kNone (-1) is none of them.
+  static constexpr const char* kNames[] = {"table-top plane", "table disk", "part box"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(Obstacle::kPartBox) + 1);
+  const auto i = static_cast<std::size_t>(obstacle);
+  return i < std::size(kNames) ? kNames[i] : "nothing";
 }
 
 std::array<Eigen::Vector3d, 3> dh_segment_points(const Workcell& wc, int link) {

@@ -45,16 +45,56 @@ class OptionReader {
   detail::TomlReader toml_;
 };
 
+// The [tracker] keys that hold one number, and those that hold one number per joint.
+constexpr std::pair<const char*, double TrackerOptions::*> kNumberKeys[] = {
+    {"position_tolerance", &TrackerOptions::position_tolerance},
+    {"axis_tolerance", &TrackerOptions::axis_tolerance},
+    {"cond_threshold", &TrackerOptions::cond_threshold},
+    {"cond_gain", &TrackerOptions::cond_gain},
+    {"limit_zone", &TrackerOptions::limit_zone},
+    {"limit_gain", &TrackerOptions::limit_gain},
+    {"max_linear_step", &TrackerOptions::max_linear_step},
+    {"max_angular_step", &TrackerOptions::max_angular_step},
+    {"max_joint_step", &TrackerOptions::max_joint_step},
+    {"singular_epsilon", &TrackerOptions::singular_epsilon},
+    {"lambda_max", &TrackerOptions::lambda_max},
+    {"singular_threshold", &TrackerOptions::singular_threshold}};
+constexpr std::pair<const char*, JointVector TrackerOptions::*> kPerJointKeys[] = {
+    {"joint_weights", &TrackerOptions::joint_weights},
+    {"H_lim", &TrackerOptions::H_lim},
+    {"H_cond", &TrackerOptions::H_cond}};
+
+template <class Member, std::size_t N>
+Member find_key(const std::pair<const char*, Member> (&keys)[N], const std::string& key) {
+  for (const auto& [name, member] : keys) {
+    if (key == name) return member;
+  }
+  return nullptr;
+}
+
+ConditioningCriterion read_conditioning(const OptionReader& r, const toml::node& v, const std::string& key) {
+  const auto* s = v.as_string();
+  const std::string c = s != nullptr ? s->get() : "";
+  if (c == "off") return ConditioningCriterion::kOff;
+  if (c == "posture") return ConditioningCriterion::kPosture;
+  if (c == "gradient") return ConditioningCriterion::kGradient;
+  r.fail(v, key, "expected \"off\", \"posture\" or \"gradient\"");
+}
+
 }  // namespace
 
 std::optional<OptionError> validate(const TrackerOptions& o, const Workcell* wc) {
   using E = std::optional<OptionError>;
-  auto axis_key = [](const char* key, int j) { return std::string(key) + "." + kAxisNames[static_cast<std::size_t>(j)]; };
-  const std::pair<const char*, double> positive[] = {
-      {"position_tolerance", o.position_tolerance}, {"axis_tolerance", o.axis_tolerance},
-      {"max_linear_step", o.max_linear_step},       {"max_angular_step", o.max_angular_step},
-      {"max_joint_step", o.max_joint_step},         {"singular_epsilon", o.singular_epsilon},
-      {"lambda_max", o.lambda_max}};
+  auto axis_key = [](const char* key, int j) {
+    return std::string(key) + "." + kAxisNames[static_cast<std::size_t>(j)];
+  };
+  const std::pair<const char*, double> positive[] = {{"position_tolerance", o.position_tolerance},
+                                                     {"axis_tolerance", o.axis_tolerance},
+                                                     {"max_linear_step", o.max_linear_step},
+                                                     {"max_angular_step", o.max_angular_step},
+                                                     {"max_joint_step", o.max_joint_step},
+                                                     {"singular_epsilon", o.singular_epsilon},
+                                                     {"lambda_max", o.lambda_max}};
   for (const auto& [key, v] : positive) {
     if (!(v > 0.0) || !std::isfinite(v)) return E{{key, "must be > 0"}};
   }
@@ -96,56 +136,20 @@ TrackerOptions parse_tracker_options(const std::string& text, const std::string&
   auto number = [&](const toml::node& v, const std::string& k) { return r.number(v, k); };
   for (const auto& [key_view, v] : *t) {
     const std::string key(key_view.str());
-    if (key == "position_tolerance") {
-      o.position_tolerance = r.number(v, key);
-    } else if (key == "axis_tolerance") {
-      o.axis_tolerance = r.number(v, key);
+    if (const auto member = find_key(kNumberKeys, key)) {
+      o.*member = r.number(v, key);
+    } else if (const auto joints = find_key(kPerJointKeys, key)) {
+      r.per_joint(v, key, o.*joints, number);
     } else if (key == "lock_external") {
       if (!v.is_boolean()) r.fail(v, key, "expected true or false");
       o.lock_external = v.as_boolean()->get();
     } else if (key == "conditioning") {
-      const auto* s = v.as_string();
-      const std::string c = s != nullptr ? s->get() : "";
-      if (c == "off") {
-        o.conditioning = ConditioningCriterion::kOff;
-      } else if (c == "posture") {
-        o.conditioning = ConditioningCriterion::kPosture;
-      } else if (c == "gradient") {
-        o.conditioning = ConditioningCriterion::kGradient;
-      } else {
-        r.fail(v, key, "expected \"off\", \"posture\" or \"gradient\"");
-      }
-    } else if (key == "cond_threshold") {
-      o.cond_threshold = r.number(v, key);
-    } else if (key == "cond_gain") {
-      o.cond_gain = r.number(v, key);
-    } else if (key == "limit_zone") {
-      o.limit_zone = r.number(v, key);
-    } else if (key == "limit_gain") {
-      o.limit_gain = r.number(v, key);
+      o.conditioning = read_conditioning(r, v, key);
     } else if (key == "max_iterations") {
       const auto* i = v.as_integer();
       if (i == nullptr) r.fail(v, key, "expected an integer in 1 .. 10000");
       // Out of range stays out of range for validate (below), without overflowing an int.
       o.max_iterations = static_cast<int>(std::clamp<std::int64_t>(i->get(), 0, 10001));
-    } else if (key == "max_linear_step") {
-      o.max_linear_step = r.number(v, key);
-    } else if (key == "max_angular_step") {
-      o.max_angular_step = r.number(v, key);
-    } else if (key == "max_joint_step") {
-      o.max_joint_step = r.number(v, key);
-    } else if (key == "singular_epsilon") {
-      o.singular_epsilon = r.number(v, key);
-    } else if (key == "lambda_max") {
-      o.lambda_max = r.number(v, key);
-    } else if (key == "singular_threshold") {
-      o.singular_threshold = r.number(v, key);
-    } else if (key == "joint_weights") {
-      r.per_joint(v, key, o.joint_weights, number);
-    } else if (key == "H_lim") {
-      r.per_joint(v, key, o.H_lim, number);
-    } else if (key == "H_cond") {
-      r.per_joint(v, key, o.H_cond, number);
     } else if (key == "q_ref") {
       if (wc == nullptr) r.fail(v, key, "needs the workcell (controller units)");
       JointVector axes = wc->axes_from_joints(wc->home());
