@@ -127,9 +127,7 @@ int clsf_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* const 
     case kSize:
       Tcl_SetObjResult(interp, Tcl_NewWideIntObj(static_cast<Tcl_WideInt>(self->reader->file_size())));
       return TCL_OK;
-    case kPath:
-      Tcl_SetObjResult(interp, Tcl_NewStringObj(self->reader->path().c_str(), -1));
-      return TCL_OK;
+    case kPath: Tcl_SetObjResult(interp, Tcl_NewStringObj(self->reader->path().c_str(), -1)); return TCL_OK;
   }
   return TCL_ERROR;
 }

@@ -44,9 +44,7 @@ int output_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* cons
         Tcl_SetObjResult(interp, Tcl_NewStringObj(staged.c_str(), -1));
         return TCL_OK;
       }
-      case kDrop:
-        set.drop(path_of(objv[2]));
-        return TCL_OK;
+      case kDrop: set.drop(path_of(objv[2])); return TCL_OK;
       case kTargets: {
         Tcl_Obj* list = Tcl_NewListObj(0, nullptr);
         for (const auto& p : set.targets()) {
@@ -55,12 +53,8 @@ int output_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* cons
         Tcl_SetObjResult(interp, list);
         return TCL_OK;
       }
-      case kCommit:
-        set.commit();
-        return TCL_OK;
-      case kDiscard:
-        set.discard();
-        return TCL_OK;
+      case kCommit: set.commit(); return TCL_OK;
+      case kDiscard: set.discard(); return TCL_OK;
     }
     return TCL_ERROR;
   });

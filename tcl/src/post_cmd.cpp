@@ -23,6 +23,8 @@
 // tracker's message; the post stays usable only for discard.
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "millcell/post.hpp"
 #include "millcell/rotation.hpp"
@@ -104,7 +106,8 @@ Tcl_Obj* summary_dict(const KrlPost& post) {
   put("max_position_error", Tcl_NewDoubleObj(s.max_position_error));
   put("max_axis_error", Tcl_NewDoubleObj(s.max_axis_error));
   put("max_arm_step", Tcl_NewDoubleObj(s.max_arm_step));
-  put("max_arm_step_axis", Tcl_NewStringObj(s.max_arm_step_axis < 0 ? "" : kAxisNames[static_cast<std::size_t>(s.max_arm_step_axis)], -1));
+  put("max_arm_step_axis",
+      Tcl_NewStringObj(s.max_arm_step_axis < 0 ? "" : kAxisNames[static_cast<std::size_t>(s.max_arm_step_axis)], -1));
   put("max_arm_step_line", Tcl_NewWideIntObj(s.max_arm_step_line));
   put("checked_lins", Tcl_NewWideIntObj(static_cast<Tcl_WideInt>(s.checked_lins)));
   put("inserted_points", Tcl_NewWideIntObj(static_cast<Tcl_WideInt>(s.inserted_points)));
@@ -125,23 +128,98 @@ Tcl_Obj* summary_dict(const KrlPost& post) {
   return d;
 }
 
+int get_cl_line(Tcl_Interp* interp, Tcl_Obj* obj, long& line) {
+  Tcl_WideInt v = 0;
+  if (Tcl_GetWideIntFromObj(nullptr, obj, &v) != TCL_OK) {
+    return fail(interp, std::string("cl_line: expected an integer but got \"") + Tcl_GetString(obj) + "\"");
+  }
+  line = static_cast<long>(v);
+  return TCL_OK;
+}
+
+// $post move CL_LINE EVENT X Y Z I J K RAPID FEED
+int post_move(Tcl_Interp* interp, KrlPost& post, long line, std::string_view event, Tcl_Obj* const objv[]) {
+  Eigen::Vector3d p, z;
+  int rapid = 0;
+  double feed = 0.0;
+  if (get_vector(interp, objv + 4, "target", p) != TCL_OK) return TCL_ERROR;
+  if (get_vector(interp, objv + 7, "tool axis", z) != TCL_OK) return TCL_ERROR;
+  if (Tcl_GetBooleanFromObj(interp, objv[10], &rapid) != TCL_OK) return TCL_ERROR;
+  if (get_double(interp, objv[11], "feed", feed) != TCL_OK) return TCL_ERROR;
+  return post.move(line, event, p, z, rapid != 0, feed) ? TCL_OK : track_error(interp, post);
+}
+
+// $post arc CL_LINE EVENT X Y Z I J K CX CY CZ AI AJ AK CLW|CCLW TOL FEED
+int post_arc(Tcl_Interp* interp, KrlPost& post, long line, std::string_view event, Tcl_Obj* const objv[]) {
+  Eigen::Vector3d p, z, c, n;
+  double tol = 0.0, feed = 0.0;
+  if (get_vector(interp, objv + 4, "target", p) != TCL_OK) return TCL_ERROR;
+  if (get_vector(interp, objv + 7, "tool axis", z) != TCL_OK) return TCL_ERROR;
+  if (get_vector(interp, objv + 10, "arc centre", c) != TCL_OK) return TCL_ERROR;
+  if (get_vector(interp, objv + 13, "arc axis", n) != TCL_OK) return TCL_ERROR;
+  const std::string dir = Tcl_GetString(objv[16]);
+  if (dir != "CLW" && dir != "CCLW") return fail(interp, "arc direction \"" + dir + "\": expected CLW or CCLW");
+  if (get_double(interp, objv[17], "arc tolerance", tol) != TCL_OK) return TCL_ERROR;
+  if (get_double(interp, objv[18], "feed", feed) != TCL_OK) return TCL_ERROR;
+  return post.arc(line, event, p, z, c, n, dir == "CLW", tol, feed) ? TCL_OK : track_error(interp, post);
+}
+
+Tcl_Obj* string_list(const std::vector<std::string>& items) {
+  Tcl_Obj* list = Tcl_NewListObj(0, nullptr);
+  for (const std::string& item : items) Tcl_ListObjAppendElement(nullptr, list, Tcl_NewStringObj(item.c_str(), -1));
+  return list;
+}
+
+enum PostSubcommand {
+  kMove,
+  kArc,
+  kOperation,
+  kLine,
+  kComment,
+  kCommit,
+  kDiscard,
+  kSummary,
+  kQ,
+  kToolFrame,
+  kWarning,
+  kReport,
+  kSpline
+};
+
+// $post move|arc|operation|warning|report CL_LINE ...: the subcommands that refer to a CLSF line.
+int post_at_line(Tcl_Interp* interp, KrlPost& post, int index, int objc, Tcl_Obj* const objv[]) {
+  if (index == kOperation && objc == 2) {
+    post.operation();
+    return TCL_OK;
+  }
+  long line = 0;
+  if (get_cl_line(interp, objv[2], line) != TCL_OK) return TCL_ERROR;
+  Tcl_Size size = 0;
+  const char* text = Tcl_GetStringFromObj(objv[3], &size);
+  const std::string_view view(text, static_cast<std::size_t>(size));
+  switch (index) {
+    case kMove: return post_move(interp, post, line, view, objv);
+    case kArc: return post_arc(interp, post, line, view, objv);
+    case kOperation: post.operation(line, std::string(view)); return TCL_OK;
+    case kWarning: post.warning(line, std::string(view)); return TCL_OK;
+    default:
+      Tcl_SetObjResult(interp, Tcl_NewStringObj(post.write_failure_report(line, std::string(view)).c_str(), -1));
+      return TCL_OK;
+  }
+}
+
 int post_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[]) {
   auto* self = static_cast<PostObject*>(cd);
-  static const char* const kSubcommands[] = {"move",    "arc",     "operation", "line",       "comment", "commit",
-                                             "discard", "summary", "q",         "tool_frame", "warning", "report",
-                                             "spline",  nullptr};
-  enum { kMove, kArc, kOperation, kLine, kComment, kCommit, kDiscard, kSummary, kQ, kToolFrame, kWarning, kReport, kSpline };
+  static const char* const kSubcommands[] = {"move",    "arc", "operation",  "line",    "comment", "commit", "discard",
+                                             "summary", "q",   "tool_frame", "warning", "report",  "spline",  nullptr};
   static const int kArgs[] = {12, 19, 2, 3, 3, 2, 2, 2, 2, 2, 4, 4, 3};
-  static const char* const kUsage[] = {"cl_line event x y z i j k rapid feed",
-                                       "cl_line event x y z i j k cx cy cz ai aj ak CLW|CCLW tolerance feed",
-                                       "?cl_line name?", "text", "text", "", "", "", "", "", "cl_line text",
-                                       "cl_line why", "0|1"};
-  if (objc < 2) {
-    Tcl_WrongNumArgs(interp, 1, objv, "subcommand ?arg ...?");
-    return TCL_ERROR;
-  }
+  // clang-format off
+  static const char* const kUsage[] = {
+      "cl_line event x y z i j k rapid feed", "cl_line event x y z i j k cx cy cz ai aj ak CLW|CCLW tolerance feed",
+      "?cl_line name?", "text", "text", "", "", "", "", "", "cl_line text", "cl_line why", "0|1"};
+  // clang-format on
   int index = 0;
-  if (Tcl_GetIndexFromObj(interp, objv[1], kSubcommands, "subcommand", 0, &index) != TCL_OK) return TCL_ERROR;
+  if (get_subcommand(interp, objc, objv, "subcommand ?arg ...?", kSubcommands, index) != TCL_OK) return TCL_ERROR;
   if (objc != kArgs[index] && !(index == kOperation && objc == 4)) {
     Tcl_WrongNumArgs(interp, 2, objv, kUsage[index]);
     return TCL_ERROR;
@@ -150,96 +228,25 @@ int post_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* const 
   KrlPost& post = *self->post;
   return guarded(interp, [&] {
     switch (index) {
-      case kMove:
-      case kArc: {
-        Tcl_WideInt line = 0;
-        if (Tcl_GetWideIntFromObj(nullptr, objv[2], &line) != TCL_OK) {
-          return fail(interp, std::string("cl_line: expected an integer but got \"") + Tcl_GetString(objv[2]) + "\"");
-        }
-        Tcl_Size event_size = 0;
-        const char* event = Tcl_GetStringFromObj(objv[3], &event_size);
-        Eigen::Vector3d p, z;
-        if (get_vector(interp, objv + 4, "target", p) != TCL_OK) return TCL_ERROR;
-        if (get_vector(interp, objv + 7, "tool axis", z) != TCL_OK) return TCL_ERROR;
-        bool ok = false;
-        if (index == kMove) {
-          int rapid = 0;
-          double feed = 0.0;
-          if (Tcl_GetBooleanFromObj(interp, objv[10], &rapid) != TCL_OK) return TCL_ERROR;
-          if (get_double(interp, objv[11], "feed", feed) != TCL_OK) return TCL_ERROR;
-          ok = post.move(static_cast<long>(line), std::string_view(event, static_cast<std::size_t>(event_size)), p, z,
-                         rapid != 0, feed);
-        } else {
-          Eigen::Vector3d c, n;
-          double tol = 0.0, feed = 0.0;
-          if (get_vector(interp, objv + 10, "arc centre", c) != TCL_OK) return TCL_ERROR;
-          if (get_vector(interp, objv + 13, "arc axis", n) != TCL_OK) return TCL_ERROR;
-          const std::string dir = Tcl_GetString(objv[16]);
-          if (dir != "CLW" && dir != "CCLW") return fail(interp, "arc direction \"" + dir + "\": expected CLW or CCLW");
-          if (get_double(interp, objv[17], "arc tolerance", tol) != TCL_OK) return TCL_ERROR;
-          if (get_double(interp, objv[18], "feed", feed) != TCL_OK) return TCL_ERROR;
-          ok = post.arc(static_cast<long>(line), std::string_view(event, static_cast<std::size_t>(event_size)), p, z, c,
-                        n, dir == "CLW", tol, feed);
-        }
-        if (!ok) return track_error(interp, post);
-        return TCL_OK;
-      }
-      case kOperation:
-      case kWarning:
-      case kReport: {
-        if (objc == 2) {
-          post.operation();
-          return TCL_OK;
-        }
-        Tcl_WideInt line = 0;
-        if (Tcl_GetWideIntFromObj(nullptr, objv[2], &line) != TCL_OK) {
-          return fail(interp, std::string("cl_line: expected an integer but got \"") + Tcl_GetString(objv[2]) + "\"");
-        }
-        const std::string text = Tcl_GetString(objv[3]);
-        if (index == kOperation) post.operation(static_cast<long>(line), text);
-        if (index == kWarning) post.warning(static_cast<long>(line), text);
-        if (index == kReport) {
-          Tcl_SetObjResult(interp, Tcl_NewStringObj(post.write_failure_report(static_cast<long>(line), text).c_str(), -1));
-        }
-        return TCL_OK;
-      }
-      case kLine:
-        post.line(Tcl_GetString(objv[2]));
-        return TCL_OK;
+      case kLine: post.line(Tcl_GetString(objv[2])); return TCL_OK;
+      case kComment: post.comment(Tcl_GetString(objv[2])); return TCL_OK;
+      case kCommit: Tcl_SetObjResult(interp, string_list(post.commit().paths)); return TCL_OK;
+      case kDiscard: self->post.reset(); return TCL_OK;
+      case kSummary: Tcl_SetObjResult(interp, summary_dict(post)); return TCL_OK;
+      case kQ: Tcl_SetObjResult(interp, new_list(post.q())); return TCL_OK;
       case kSpline: {
         int on = 0;
         if (Tcl_GetBooleanFromObj(interp, objv[2], &on) != TCL_OK) return TCL_ERROR;
         post.spline(on != 0);
         return TCL_OK;
       }
-      case kComment:
-        post.comment(Tcl_GetString(objv[2]));
-        return TCL_OK;
-      case kCommit: {
-        const KrlFiles files = post.commit();
-        Tcl_Obj* list = Tcl_NewListObj(0, nullptr);
-        for (const std::string& path : files.paths) {
-          Tcl_ListObjAppendElement(nullptr, list, Tcl_NewStringObj(path.c_str(), -1));
-        }
-        Tcl_SetObjResult(interp, list);
-        return TCL_OK;
-      }
-      case kDiscard:
-        self->post.reset();
-        return TCL_OK;
-      case kSummary:
-        Tcl_SetObjResult(interp, summary_dict(post));
-        return TCL_OK;
-      case kQ:
-        Tcl_SetObjResult(interp, new_list(post.q()));
-        return TCL_OK;
       case kToolFrame: {
         const std::array<double, 6> v = xyzabc_deg_from_pose(post.program().tool());
         Tcl_SetObjResult(interp, new_list(v.data(), 6));
         return TCL_OK;
       }
+      default: return post_at_line(interp, post, index, objc, objv);
     }
-    return TCL_ERROR;
   });
 }
 
@@ -266,6 +273,109 @@ int get_size(Tcl_Interp* interp, Tcl_Obj* obj, const char* what, std::size_t& ou
   return TCL_OK;
 }
 
+// The switches of post create and what they set: the post's own (kSwitches up to kTrackerFirst), then the
+// tracker's (TrackerSwitches::kNames, shared with tracker create).
+struct PostSwitches {
+  // clang-format off
+  static constexpr const char* kSwitches[] = {
+      "-name", "-dir", "-trace", "-part", "-tool", "-base", "-coupling", "-machine_def", "-table_offset", "-flange",
+      "-cdis", "-advance", "-ptp_velocity", "-rapid_velocity", "-max_lines", "-max_bytes", "-arc_tolerance", "-source",
+      "-report_dir", "-collision", "-part_box", "-part_box_clsf", "-inline_tool", "-memory_bytes", "-collect",
+      "-lock_external", "-position_tolerance", "-axis_tolerance", "-options", nullptr};
+  enum {
+    kName, kDir, kTrace, kPart, kTool, kBase, kCoupling, kMachineDef, kTableOffset, kFlange, kCdis, kAdvance,
+    kPtpVel, kRapidVel, kMaxLines, kMaxBytes, kArcTol, kSource, kReportDir, kCollision, kPartBox, kPartBoxClsf,
+    kInlineTool, kMemoryBytes, kCollect, kTrackerFirst
+  };
+  // clang-format on
+
+  PostOptions options;
+  TrackerSwitches tracker;
+  int collision = 1;
+  std::array<double, 6> box{};
+  bool has_box = false;
+  std::string box_clsf;
+
+  int take(Tcl_Interp* interp, int opt, Tcl_Obj* value);
+};
+
+int PostSwitches::take(Tcl_Interp* interp, int opt, Tcl_Obj* value) {
+  KrlOptions& krl = options.krl;
+  switch (opt) {
+    case kName: krl.name = Tcl_GetString(value); return TCL_OK;
+    case kDir: krl.directory = Tcl_GetString(value); return TCL_OK;
+    case kTrace: options.trace_path = Tcl_GetString(value); return TCL_OK;
+    case kPart:
+      if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: the workcell's [part] frame
+      options.override_part = true;
+      return get_pose(interp, value, "-part", options.X_BP);
+    case kTool: return get_int(interp, value, "-tool", krl.tool_number);
+    case kBase: return get_int(interp, value, "-base", krl.base_number);
+    case kCoupling: krl.coupling = base_coupling_from_string(Tcl_GetString(value), "-coupling"); return TCL_OK;
+    case kMachineDef: return get_int(interp, value, "-machine_def", krl.machine_def);
+    case kTableOffset: return get_pose(interp, value, "-table_offset", krl.X_TableFlB);
+    case kFlange: {
+      if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: the workcell's flange_frame
+      Pose X = Pose::Identity();
+      if (get_pose(interp, value, "-flange", X) != TCL_OK) return TCL_ERROR;
+      krl.X_WFl = X;
+      return TCL_OK;
+    }
+    case kInlineTool: {
+      int on = 0;
+      if (Tcl_GetBooleanFromObj(interp, value, &on) != TCL_OK) return TCL_ERROR;
+      krl.inline_tool = on != 0;
+      return TCL_OK;
+    }
+    case kCdis: return get_double(interp, value, "-cdis", krl.cdis);
+    case kAdvance: return get_int(interp, value, "-advance", krl.advance);
+    case kPtpVel: return get_int(interp, value, "-ptp_velocity", krl.ptp_velocity);
+    case kRapidVel: return get_double(interp, value, "-rapid_velocity", krl.rapid_velocity);
+    case kMaxLines: {  // 0: the controller's
+      Tcl_WideInt v = 0;
+      if (Tcl_GetWideIntFromObj(nullptr, value, &v) != TCL_OK || v < 0) {
+        return fail(interp, std::string("-max_lines: expected 0 (the controller's) or a positive integer but got \"") +
+                                Tcl_GetString(value) + "\"");
+      }
+      krl.max_lines = static_cast<std::size_t>(v);
+      return TCL_OK;
+    }
+    case kMaxBytes: return get_size(interp, value, "-max_bytes", krl.max_bytes);
+    case kMemoryBytes: return get_size(interp, value, "-memory_bytes", krl.memory_bytes);
+    case kArcTol: return get_double(interp, value, "-arc_tolerance", options.arc_tolerance);
+    case kSource: krl.source = Tcl_GetString(value); return TCL_OK;
+    case kReportDir: options.report_dir = Tcl_GetString(value); return TCL_OK;
+    case kCollision: return Tcl_GetBooleanFromObj(interp, value, &collision);
+    case kPartBox:
+      if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: none (or -part_box_clsf)
+      has_box = true;
+      return get_doubles(interp, value, "-part_box", 6, box.data());
+    case kPartBoxClsf: box_clsf = Tcl_GetString(value); return TCL_OK;
+    case kCollect:
+      if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: post
+      return get_job(interp, value, options.collect);
+    default: return tracker.take(interp, opt - kTrackerFirst, value);
+  }
+}
+
+// The workcell file's collision model, the part box from -part_box or -part_box_clsf, the part at X_BP.
+std::shared_ptr<const CollisionModel> collision_model(const Workcell& wc, const PostSwitches& s, const Pose& X_BP) {
+  CollisionModel model = load_collision_model(wc.source(), wc);
+  if (s.has_box) {
+    model.scene.has_part_box = true;
+    model.scene.box_min = Eigen::Vector3d(s.box[0], s.box[1], s.box[2]);
+    model.scene.box_max = Eigen::Vector3d(s.box[3], s.box[4], s.box[5]);
+  } else if (!s.box_clsf.empty()) {
+    try {
+      model.scene.has_part_box = clsf_feed_extent(s.box_clsf, model.scene.box_min, model.scene.box_max);
+    } catch (const InputError&) {
+      model.scene.has_part_box = false;  // the runtime's reader reports the bad record at its line
+    }
+  }
+  model.scene.X_BP = X_BP;
+  return std::make_shared<const CollisionModel>(std::move(model));
+}
+
 // millcell::post create WORKCELL ?option value ...?
 int post_cmd(ClientData, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[]) {
   static const char* const kSubcommands[] = {"create", nullptr};
@@ -277,102 +387,15 @@ int post_cmd(ClientData, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[]) {
   if (Tcl_GetIndexFromObj(interp, objv[1], kSubcommands, "subcommand", 0, &index) != TCL_OK) return TCL_ERROR;
   std::shared_ptr<const Workcell> wc;
   if (get_workcell(interp, objv[2], wc) != TCL_OK) return TCL_ERROR;
-  // The post's own switches, then the tracker's (TrackerSwitches::kNames, shared with tracker create).
-  static const char* const kSwitches[] = {
-      "-name", "-dir", "-trace", "-part", "-tool", "-base", "-coupling", "-machine_def", "-table_offset", "-flange",
-      "-cdis", "-advance", "-ptp_velocity", "-rapid_velocity", "-max_lines", "-max_bytes", "-arc_tolerance", "-source",
-      "-report_dir", "-collision", "-part_box", "-part_box_clsf", "-inline_tool", "-memory_bytes", "-collect",
-      "-lock_external", "-position_tolerance", "-axis_tolerance", "-options", nullptr};
-  enum {
-    kName, kDir, kTrace, kPart, kTool, kBase, kCoupling, kMachineDef, kTableOffset, kFlange, kCdis, kAdvance,
-    kPtpVel, kRapidVel, kMaxLines, kMaxBytes, kArcTol, kSource, kReportDir, kCollision, kPartBox, kPartBoxClsf,
-    kInlineTool, kMemoryBytes, kCollect, kTrackerFirst
-  };
   return guarded(interp, [&] {
-    PostOptions options;
-    TrackerSwitches tracker;
-    int collision = 1;
-    std::array<double, 6> box{};
-    bool has_box = false;
-    std::string box_clsf;
-    const int rc = parse_switches(interp, objc, objv, 3, kSwitches, "post create", [&](int opt, Tcl_Obj* value) {
-      switch (opt) {
-        case kName: options.krl.name = Tcl_GetString(value); return TCL_OK;
-        case kDir: options.krl.directory = Tcl_GetString(value); return TCL_OK;
-        case kTrace: options.trace_path = Tcl_GetString(value); return TCL_OK;
-        case kPart:
-          if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: the workcell's [part] frame
-          options.override_part = true;
-          return get_pose(interp, value, "-part", options.X_BP);
-        case kTool: return get_int(interp, value, "-tool", options.krl.tool_number);
-        case kBase: return get_int(interp, value, "-base", options.krl.base_number);
-        case kCoupling:
-          options.krl.coupling = base_coupling_from_string(Tcl_GetString(value), "-coupling");
-          return TCL_OK;
-        case kMachineDef: return get_int(interp, value, "-machine_def", options.krl.machine_def);
-        case kTableOffset: return get_pose(interp, value, "-table_offset", options.krl.X_TableFlB);
-        case kFlange: {
-          if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: the workcell's flange_frame
-          Pose X = Pose::Identity();
-          if (get_pose(interp, value, "-flange", X) != TCL_OK) return TCL_ERROR;
-          options.krl.X_WFl = X;
-          return TCL_OK;
-        }
-        case kInlineTool: {
-          int on = 0;
-          if (Tcl_GetBooleanFromObj(interp, value, &on) != TCL_OK) return TCL_ERROR;
-          options.krl.inline_tool = on != 0;
-          return TCL_OK;
-        }
-        case kCdis: return get_double(interp, value, "-cdis", options.krl.cdis);
-        case kAdvance: return get_int(interp, value, "-advance", options.krl.advance);
-        case kPtpVel: return get_int(interp, value, "-ptp_velocity", options.krl.ptp_velocity);
-        case kRapidVel: return get_double(interp, value, "-rapid_velocity", options.krl.rapid_velocity);
-        case kMaxLines: {  // 0: the controller's
-          Tcl_WideInt v = 0;
-          if (Tcl_GetWideIntFromObj(nullptr, value, &v) != TCL_OK || v < 0) {
-            return fail(interp, std::string("-max_lines: expected 0 (the controller's) or a positive integer but got \"") +
-                                    Tcl_GetString(value) + "\"");
-          }
-          options.krl.max_lines = static_cast<std::size_t>(v);
-          return TCL_OK;
-        }
-        case kMaxBytes: return get_size(interp, value, "-max_bytes", options.krl.max_bytes);
-        case kMemoryBytes: return get_size(interp, value, "-memory_bytes", options.krl.memory_bytes);
-        case kArcTol: return get_double(interp, value, "-arc_tolerance", options.arc_tolerance);
-        case kSource: options.krl.source = Tcl_GetString(value); return TCL_OK;
-        case kReportDir: options.report_dir = Tcl_GetString(value); return TCL_OK;
-        case kCollision: return Tcl_GetBooleanFromObj(interp, value, &collision);
-        case kPartBox:
-          if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: none (or -part_box_clsf)
-          has_box = true;
-          return get_doubles(interp, value, "-part_box", 6, box.data());
-        case kPartBoxClsf: box_clsf = Tcl_GetString(value); return TCL_OK;
-        case kCollect:
-          if (Tcl_GetCharLength(value) == 0) return TCL_OK;  // empty: post
-          return get_job(interp, value, options.collect);
-        default: return tracker.take(interp, opt - kTrackerFirst, value);
-      }
-    });
+    PostSwitches s;
+    const int rc = parse_switches(interp, objc, objv, 3, PostSwitches::kSwitches, "post create",
+                                  [&](int opt, Tcl_Obj* value) { return s.take(interp, opt, value); });
     if (rc != TCL_OK) return rc;
-    options.tracker = tracker.resolve(wc->source());  // default: the workcell's own [tracker] table
-    const Pose X_BP = options.override_part ? options.X_BP : wc->X_BP();
-    if (collision != 0) {
-      CollisionModel model = load_collision_model(wc->source(), *wc);
-      if (has_box) {
-        model.scene.has_part_box = true;
-        model.scene.box_min = Eigen::Vector3d(box[0], box[1], box[2]);
-        model.scene.box_max = Eigen::Vector3d(box[3], box[4], box[5]);
-      } else if (!box_clsf.empty()) {
-        try {
-          model.scene.has_part_box = clsf_feed_extent(box_clsf, model.scene.box_min, model.scene.box_max);
-        } catch (const InputError&) {
-          model.scene.has_part_box = false;  // the runtime's reader reports the bad record at its line
-        }
-      }
-      model.scene.X_BP = X_BP;
-      options.collision = std::make_shared<const CollisionModel>(std::move(model));
-    }
+    PostOptions& options = s.options;
+    options.tracker = s.tracker.resolve(wc->source());  // default: the workcell's own [tracker] table
+    if (s.collision != 0)
+      options.collision = collision_model(*wc, s, options.override_part ? options.X_BP : wc->X_BP());
     options.report.job = options.krl.name;
     options.report.input = options.krl.source;
     options.report.workcell = wc->source();

@@ -5,7 +5,6 @@
 #include <cstring>
 #include <string>
 
-
 namespace millcell::tcl {
 
 int fail(Tcl_Interp* interp, const std::string& message, const char* code) {
@@ -90,8 +89,8 @@ int get_doubles(Tcl_Interp* interp, Tcl_Obj* obj, const char* what, int n, doubl
   Tcl_Obj** items = nullptr;
   if (Tcl_ListObjGetElements(interp, obj, &count, &items) != TCL_OK) return TCL_ERROR;
   if (count != n) {
-    return fail(interp, std::string(what) + ": expected " + std::to_string(n) + " numbers, got " +
-                            std::to_string(count));
+    return fail(interp,
+                std::string(what) + ": expected " + std::to_string(n) + " numbers, got " + std::to_string(count));
   }
   for (Tcl_Size i = 0; i < count; ++i) {
     if (Tcl_GetDoubleFromObj(nullptr, items[i], &out[i]) != TCL_OK) {

@@ -97,8 +97,8 @@ int get_boolean(Tcl_Interp* interp, Tcl_Obj* obj, const char* what, bool& out);
 struct TrackerSwitches {
   static constexpr const char* kNames[] = {"-lock_external", "-position_tolerance", "-axis_tolerance", "-options",
                                            nullptr};
-  std::string options_file;  ///< "" : the caller's default
-  int lock = -1;             ///< -1: the file's
+  std::string options_file;                               ///< "" : the caller's default
+  int lock = -1;                                          ///< -1: the file's
   double position_tolerance = 0.0, axis_tolerance = 0.0;  ///< 0: the file's
 
   /// Takes switch kNames[which] with `value`; returns a Tcl code.

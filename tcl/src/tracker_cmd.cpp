@@ -47,8 +47,8 @@ int tracker_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* con
                                     Tcl_GetString(objv[2 + i]) + "\"");
           }
         }
-        const TrackResult& r = self->tracker->track(
-            Target{Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])});
+        const TrackResult& r =
+            self->tracker->track(Target{Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])});
         self->reason = r.reason;
         Tcl_Obj* items[8] = {Tcl_NewStringObj(to_string(r.status), -1),
                              new_list(r.q),
@@ -78,8 +78,8 @@ int tracker_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* con
           Tcl_WrongNumArgs(interp, 2, objv, "");
           return TCL_ERROR;
         }
-        Tcl_SetObjResult(interp, index == kQ ? new_list(self->tracker->q())
-                                             : Tcl_NewStringObj(self->reason.c_str(), -1));
+        Tcl_SetObjResult(interp,
+                         index == kQ ? new_list(self->tracker->q()) : Tcl_NewStringObj(self->reason.c_str(), -1));
         return TCL_OK;
     }
     return TCL_ERROR;
@@ -103,9 +103,8 @@ int tracker_cmd(ClientData, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[])
     auto object = std::make_unique<TrackerObject>();
     if (get_workcell(interp, objv[2], object->wc) != TCL_OK) return TCL_ERROR;
     TrackerSwitches switches;
-    if (parse_switches(interp, objc, objv, 3, TrackerSwitches::kNames, "tracker create", [&](int which, Tcl_Obj* value) {
-          return switches.take(interp, which, value);
-        }) != TCL_OK) {
+    if (parse_switches(interp, objc, objv, 3, TrackerSwitches::kNames, "tracker create",
+                       [&](int which, Tcl_Obj* value) { return switches.take(interp, which, value); }) != TCL_OK) {
       return TCL_ERROR;
     }
     const TrackerOptions options = switches.resolve("");

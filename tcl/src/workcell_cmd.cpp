@@ -89,13 +89,13 @@ Tcl_Obj* limits_dict(const Workcell& wc) {
 
 int workcell_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[]) {
   auto* self = static_cast<WorkcellObject*>(cd);
-  static const char* const kSubcommands[] = {"fk",     "jacobian",   "inv_cond", "to_axes", "from_axes",
-                                             "home",   "limits",     "part_frame", "source", nullptr};
+  static const char* const kSubcommands[] = {"fk",   "jacobian", "inv_cond",   "to_axes", "from_axes",
+                                             "home", "limits",   "part_frame", "source",  nullptr};
   enum { kFk, kJacobian, kInvCond, kToAxes, kFromAxes, kHome, kLimits, kPartFrame, kSource };
   int index = 0;
   if (get_subcommand(interp, objc, objv, "subcommand ?arg ...?", kSubcommands, index) != TCL_OK) return TCL_ERROR;
-  const bool takes_arg = index == kFk || index == kJacobian || index == kInvCond || index == kToAxes ||
-                         index == kFromAxes;
+  const bool takes_arg =
+      index == kFk || index == kJacobian || index == kInvCond || index == kToAxes || index == kFromAxes;
   if (objc != (takes_arg ? 3 : 2)) {
     Tcl_WrongNumArgs(interp, 2, objv, index == kFromAxes ? "axes" : takes_arg ? "q" : "");
     return TCL_ERROR;
@@ -107,40 +107,28 @@ int workcell_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* co
       if (get_joint_vector(interp, objv[2], "q", q) != TCL_OK) return TCL_ERROR;
     }
     switch (index) {
-      case kFk:
-        Tcl_SetObjResult(interp, pose_list(forward_kinematics(wc, self->data, q)));
-        return TCL_OK;
-      case kJacobian:
-        Tcl_SetObjResult(interp, jacobian_list(tcp_jacobian(wc, self->data, q)));
-        return TCL_OK;
+      case kFk: Tcl_SetObjResult(interp, pose_list(forward_kinematics(wc, self->data, q))); return TCL_OK;
+      case kJacobian: Tcl_SetObjResult(interp, jacobian_list(tcp_jacobian(wc, self->data, q))); return TCL_OK;
       case kInvCond:
         tcp_jacobian(wc, self->data, q);
-        Tcl_SetObjResult(interp, Tcl_NewDoubleObj(inverse_condition_number(arm_jacobian(self->data),
-                                                                           wc.characteristic_length())));
+        Tcl_SetObjResult(
+            interp, Tcl_NewDoubleObj(inverse_condition_number(arm_jacobian(self->data), wc.characteristic_length())));
         return TCL_OK;
-      case kToAxes:
-        Tcl_SetObjResult(interp, axes_dict(wc, wc.axes_from_joints(q)));
-        return TCL_OK;
+      case kToAxes: Tcl_SetObjResult(interp, axes_dict(wc, wc.axes_from_joints(q))); return TCL_OK;
       case kFromAxes: {
         JointVector axes;
         if (get_axes(interp, wc, objv[2], axes) != TCL_OK) return TCL_ERROR;
         Tcl_SetObjResult(interp, new_list(wc.joints_from_axes(axes)));
         return TCL_OK;
       }
-      case kHome:
-        Tcl_SetObjResult(interp, new_list(wc.home()));
-        return TCL_OK;
-      case kLimits:
-        Tcl_SetObjResult(interp, limits_dict(wc));
-        return TCL_OK;
+      case kHome: Tcl_SetObjResult(interp, new_list(wc.home())); return TCL_OK;
+      case kLimits: Tcl_SetObjResult(interp, limits_dict(wc)); return TCL_OK;
       case kPartFrame: {
         const std::array<double, 6> v = xyzabc_deg_from_pose(wc.X_BP());
         Tcl_SetObjResult(interp, new_list(v.data(), 6));
         return TCL_OK;
       }
-      case kSource:
-        Tcl_SetObjResult(interp, Tcl_NewStringObj(wc.source().c_str(), -1));
-        return TCL_OK;
+      case kSource: Tcl_SetObjResult(interp, Tcl_NewStringObj(wc.source().c_str(), -1)); return TCL_OK;
     }
     return TCL_ERROR;
   });
