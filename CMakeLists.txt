@@ -13,6 +13,7 @@ option(MILLCELL_PORTABLE_BINARIES
 # C++17 is a usage requirement of the exported targets (target_compile_features); no extensions.
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # build/compile_commands.json, for clang-tidy (scripts/lint --tidy)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

@@ -199,3 +199,8 @@ endif()
 add_executable(krl_replay e2e/krl_replay.cpp)
 target_link_libraries(krl_replay PRIVATE millcell::millcell ${orocos_kdl_LIBRARIES} millcell_warnings)
 target_include_directories(krl_replay PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+
+# Style: every C++ file not listed in scripts/format-pending is formatted as .clang-format says (skips
+# when clang-format is missing, fails then under CI). clang-tidy runs in scripts/test (scripts/lint --tidy).
+add_test(NAME lint/clang-format COMMAND ${PROJECT_SOURCE_DIR}/scripts/lint --format)
+set_tests_properties(lint/clang-format PROPERTIES SKIP_RETURN_CODE 77)
