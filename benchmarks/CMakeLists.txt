@@ -15,7 +15,7 @@ target_compile_definitions(bench_calibration PRIVATE MILLCELL_SOURCE_DIR="${PROJ
 
 # The post end to end through tclsh (millcell-post) and its C++ share per point (post engineer).
 add_executable(bench_post bench_post.cpp)
-target_link_libraries(bench_post PRIVATE millcell::millcell benchmark::benchmark)
+target_link_libraries(bench_post PRIVATE millcell_example_paths benchmark::benchmark)
 target_compile_definitions(bench_post PRIVATE MILLCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            MILLCELL_POST_BIN="${PROJECT_BINARY_DIR}/bin/millcell-post"
                            MILLCELL_MAKE_TOOLPATH_BIN="$<TARGET_FILE:millcell-make-toolpath>")
@@ -33,6 +33,6 @@ endif()
 
 # Path tracking throughput beside KDL's position IK solvers (tracker engineer).
 add_executable(bench_tracker bench_tracker.cpp)
-target_link_libraries(bench_tracker PRIVATE millcell::millcell benchmark::benchmark ${orocos_kdl_LIBRARIES})
+target_link_libraries(bench_tracker PRIVATE millcell_example_paths benchmark::benchmark ${orocos_kdl_LIBRARIES})
 target_include_directories(bench_tracker PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(bench_tracker PRIVATE MILLCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

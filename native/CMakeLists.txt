@@ -23,7 +23,6 @@ add_library(millcell
   src/interpolation_check.cpp
   src/tracker_options.cpp
   src/toml_text.cpp
-  src/example_paths.cpp
   src/clsf.cpp
   src/krl_format.cpp
   src/krl_pose.cpp
@@ -50,6 +49,13 @@ install(TARGETS millcell EXPORT millcellTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/millcell DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
+# Internal (not installed, not part of millcell::millcell): the generators of the bundled toolpaths and the
+# NX-style CLSF writer (example_paths/millcell/example_paths.hpp), for millcell-make-toolpath, the tests,
+# the benchmarks and examples/rrs.
+add_library(millcell_example_paths STATIC example_paths/example_paths.cpp)
+target_include_directories(millcell_example_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/example_paths)
+target_link_libraries(millcell_example_paths PUBLIC millcell::millcell PRIVATE millcell_warnings)
+
 add_executable(millcell-info tools/millcell_info.cpp)
 target_link_libraries(millcell-info PRIVATE millcell::millcell millcell_warnings millcell_portable)
 target_compile_definitions(millcell-info PRIVATE
@@ -58,5 +64,5 @@ install(TARGETS millcell-info RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # millcell-make-toolpath: regenerates examples/toolpaths/eps_block.cls and makes larger CLSF files.
 add_executable(millcell-make-toolpath tools/millcell_make_toolpath.cpp)
-target_link_libraries(millcell-make-toolpath PRIVATE millcell::millcell millcell_warnings millcell_portable)
+target_link_libraries(millcell-make-toolpath PRIVATE millcell_example_paths millcell_warnings millcell_portable)
 install(TARGETS millcell-make-toolpath RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

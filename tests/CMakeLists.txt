@@ -75,7 +75,7 @@ endif()
 
 # The path tracker, its options and the example toolpaths (tracker engineer).
 add_executable(millcell_tracker_tests native/test_tracker.cpp native/test_start_search.cpp)
-target_link_libraries(millcell_tracker_tests PRIVATE millcell::millcell GTest::gtest_main millcell_warnings)
+target_link_libraries(millcell_tracker_tests PRIVATE millcell_example_paths GTest::gtest_main millcell_warnings)
 target_compile_definitions(millcell_tracker_tests PRIVATE MILLCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(millcell_tracker_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
@@ -85,7 +85,7 @@ target_link_libraries(eps_block_rrs PRIVATE millcell::millcell millcell_warnings
 target_compile_definitions(eps_block_rrs PRIVATE MILLCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME examples/eps_block_rrs COMMAND eps_block_rrs)
 add_executable(compare_criteria ${PROJECT_SOURCE_DIR}/examples/rrs/compare_criteria.cpp)
-target_link_libraries(compare_criteria PRIVATE millcell::millcell millcell_warnings)
+target_link_libraries(compare_criteria PRIVATE millcell_example_paths millcell_warnings)
 target_compile_definitions(compare_criteria PRIVATE MILLCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME examples/compare_criteria COMMAND compare_criteria)
 
