@@ -13,6 +13,7 @@ add_library(millcell
   src/rotation.cpp
   src/workcell.cpp
   src/workcell_io.cpp
+  src/workcell_file.cpp
   src/kinematics.cpp
   src/rrs_step.cpp
   src/conditioning.cpp

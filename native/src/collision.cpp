@@ -13,6 +13,7 @@
 #include "millcell/error.hpp"
 #include "millcell/workcell_io.hpp"
 #include "toml_reader.hpp"
+#include "workcell_toml.hpp"
 
 namespace millcell {
 namespace {
@@ -144,9 +145,8 @@ CollisionModel default_collision_model(const Workcell& wc) {
   return m;
 }
 
-CollisionModel parse_collision_model(const std::string& text, const std::string& source, const Workcell& wc) {
+CollisionModel detail::parse_collision_model(const toml::table& doc, const std::string& source, const Workcell& wc) {
   const detail::TomlReader r(source);
-  const toml::table doc = r.parse(text);
   CollisionModel m;
   read_table(r, doc, m.scene);
   const toml::node* node = doc.get("collision");
@@ -165,6 +165,10 @@ CollisionModel parse_collision_model(const std::string& text, const std::string&
   }
   m.source = source;
   return m;
+}
+
+CollisionModel parse_collision_model(const std::string& text, const std::string& source, const Workcell& wc) {
+  return detail::parse_collision_model(detail::TomlReader(source).parse(text), source, wc);
 }
 
 CollisionModel load_collision_model(const std::string& workcell_path, const Workcell& wc) {

@@ -10,6 +10,7 @@
 #include "millcell/tracker.hpp"
 #include "millcell/workcell_io.hpp"
 #include "toml_reader.hpp"
+#include "workcell_toml.hpp"
 
 namespace millcell {
 namespace {
@@ -125,9 +126,8 @@ std::optional<OptionError> validate(const TrackerOptions& o, const Workcell* wc)
   return std::nullopt;
 }
 
-TrackerOptions parse_tracker_options(const std::string& text, const std::string& source, const Workcell* wc) {
+TrackerOptions detail::parse_tracker_options(const toml::table& doc, const std::string& source, const Workcell* wc) {
   TrackerOptions o;
-  const toml::table doc = detail::TomlReader(source).parse(text);
   const toml::node* node = doc.get("tracker");
   if (node == nullptr) return o;
   const OptionReader r(source);
@@ -167,10 +167,15 @@ TrackerOptions parse_tracker_options(const std::string& text, const std::string&
   return o;
 }
 
+TrackerOptions parse_tracker_options(const std::string& text, const std::string& source, const Workcell* wc) {
+  return detail::parse_tracker_options(detail::TomlReader(source).parse(text), source, wc);
+}
+
 TrackerOptions tracker_options(const std::string& workcell_path) {
-  const std::string text = detail::read_text_file(workcell_path, "workcell file");
-  const Workcell wc = parse_workcell(text, workcell_path);
-  return parse_tracker_options(text, workcell_path, &wc);
+  const toml::table doc =
+      detail::TomlReader(workcell_path).parse(detail::read_text_file(workcell_path, "workcell file"));
+  const Workcell wc = detail::parse_workcell(doc, workcell_path);
+  return detail::parse_tracker_options(doc, workcell_path, &wc);
 }
 
 }  // namespace millcell

@@ -7,6 +7,7 @@
 #include "millcell/error.hpp"
 #include "millcell/rotation.hpp"
 #include "toml_reader.hpp"
+#include "workcell_toml.hpp"
 
 namespace millcell {
 namespace {
@@ -115,9 +116,8 @@ ControllerModel read_controller(const Reader& r, const toml::table& doc, const s
 
 }  // namespace
 
-Workcell parse_workcell(const std::string& text, const std::string& source) {
+Workcell detail::parse_workcell(const toml::table& doc, const std::string& source) {
   const Reader r(source);
-  const toml::table doc = r.parse(text);
   r.only_known_keys(doc, {"name", "description", "characteristic_length", "home", "part", "links", "tracker", "collision",
                          "table", "controller", "flange_frame", "axis_limits"}, "");
 
@@ -159,6 +159,10 @@ Workcell parse_workcell(const std::string& text, const std::string& source) {
   Workcell wc(chain, home_axes, L, X_BP, source);
   wc.set_controller(read_controller(r, doc, chain));
   return wc;
+}
+
+Workcell parse_workcell(const std::string& text, const std::string& source) {
+  return detail::parse_workcell(Reader(source).parse(text), source);
 }
 
 Workcell load_workcell(const std::string& path) {

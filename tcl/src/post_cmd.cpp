@@ -359,8 +359,9 @@ int PostSwitches::take(Tcl_Interp* interp, int opt, Tcl_Obj* value) {
 }
 
 // The workcell file's collision model, the part box from -part_box or -part_box_clsf, the part at X_BP.
-std::shared_ptr<const CollisionModel> collision_model(const Workcell& wc, const PostSwitches& s, const Pose& X_BP) {
-  CollisionModel model = load_collision_model(wc.source(), wc);
+std::shared_ptr<const CollisionModel> collision_model(const WorkcellFile& file, const PostSwitches& s,
+                                                      const Pose& X_BP) {
+  CollisionModel model = file.collision;
   if (s.has_box) {
     model.scene.has_part_box = true;
     model.scene.box_min = Eigen::Vector3d(s.box[0], s.box[1], s.box[2]);
@@ -385,17 +386,18 @@ int post_cmd(ClientData, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[]) {
     return TCL_ERROR;
   }
   if (Tcl_GetIndexFromObj(interp, objv[1], kSubcommands, "subcommand", 0, &index) != TCL_OK) return TCL_ERROR;
-  std::shared_ptr<const Workcell> wc;
-  if (get_workcell(interp, objv[2], wc) != TCL_OK) return TCL_ERROR;
+  std::shared_ptr<const WorkcellFile> file;
+  if (get_workcell_file(interp, objv[2], file) != TCL_OK) return TCL_ERROR;
+  const std::shared_ptr<const Workcell>& wc = file->cell;
   return guarded(interp, [&] {
     PostSwitches s;
     const int rc = parse_switches(interp, objc, objv, 3, PostSwitches::kSwitches, "post create",
                                   [&](int opt, Tcl_Obj* value) { return s.take(interp, opt, value); });
     if (rc != TCL_OK) return rc;
     PostOptions& options = s.options;
-    options.tracker = s.tracker.resolve(wc->source());  // default: the workcell's own [tracker] table
+    options.tracker = s.tracker.resolve(file->tracker);  // default: the workcell's own [tracker] table
     if (s.collision != 0)
-      options.collision = collision_model(*wc, s, options.override_part ? options.X_BP : wc->X_BP());
+      options.collision = collision_model(*file, s, options.override_part ? options.X_BP : wc->X_BP());
     options.report.job = options.krl.name;
     options.report.input = options.krl.source;
     options.report.workcell = wc->source();

@@ -75,9 +75,8 @@ int TrackerSwitches::take(Tcl_Interp* interp, int which, Tcl_Obj* value) {
   }
 }
 
-TrackerOptions TrackerSwitches::resolve(const std::string& default_file) const {
-  const std::string& file = options_file.empty() ? default_file : options_file;
-  TrackerOptions options = file.empty() ? TrackerOptions() : tracker_options(file);
+TrackerOptions TrackerSwitches::resolve(const TrackerOptions& defaults) const {
+  TrackerOptions options = options_file.empty() ? defaults : tracker_options(options_file);
   if (lock >= 0) options.lock_external = lock != 0;
   if (position_tolerance > 0.0) options.position_tolerance = position_tolerance;
   if (axis_tolerance > 0.0) options.axis_tolerance = axis_tolerance;

@@ -15,6 +15,7 @@ using Tcl_Size = int;  // Tcl 8.6 counts list elements with int (Tcl 9 has Tcl_S
 #include "millcell/error.hpp"
 #include "millcell/tracker.hpp"
 #include "millcell/workcell.hpp"
+#include "millcell/workcell_file.hpp"
 
 namespace millcell {
 struct Job;
@@ -103,8 +104,8 @@ struct TrackerSwitches {
 
   /// Takes switch kNames[which] with `value`; returns a Tcl code.
   int take(Tcl_Interp* interp, int which, Tcl_Obj* value);
-  /// The options: from options_file (or `default_file`; built-in defaults if both are empty), overridden.
-  TrackerOptions resolve(const std::string& default_file) const;
+  /// The options: from options_file, else `defaults`, overridden by the switches.
+  TrackerOptions resolve(const TrackerOptions& defaults) const;
 };
 
 /// A list of exactly kNumJoints doubles; `what` names it in the error message.
@@ -117,6 +118,8 @@ inline Tcl_Obj* new_list(const JointVector& q) { return new_list(q.data(), kNumJ
 
 /// The workcell behind object command `obj` (made by `millcell::workcell load`); error if it is none.
 int get_workcell(Tcl_Interp* interp, Tcl_Obj* obj, std::shared_ptr<const Workcell>& wc);
+/// ... with the rest of its file (the [tracker] options, the collision model), read when it was loaded.
+int get_workcell_file(Tcl_Interp* interp, Tcl_Obj* obj, std::shared_ptr<const WorkcellFile>& file);
 
 /// The package's commands, registered by Millcell_Init: `millcell::workcell` (workcell_cmd.cpp),
 /// `millcell::tracker` (tracker_cmd.cpp), `millcell::clsf` (clsf_cmd.cpp), `millcell::output` (output_cmd.cpp).

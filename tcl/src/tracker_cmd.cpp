@@ -107,7 +107,7 @@ int tracker_cmd(ClientData, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[])
                        [&](int which, Tcl_Obj* value) { return switches.take(interp, which, value); }) != TCL_OK) {
       return TCL_ERROR;
     }
-    const TrackerOptions options = switches.resolve("");
+    const TrackerOptions options = switches.resolve(TrackerOptions());
     object->tracker = std::make_unique<PathTracker>(*object->wc, options);
     return create_object<tracker_object_cmd>(interp, "tracker", object.release(), delete_tracker_object);
   });

@@ -14,14 +14,15 @@
 
 #include "millcell/kinematics.hpp"
 #include "millcell/rotation.hpp"
-#include "millcell/workcell_io.hpp"
+#include "millcell/workcell_file.hpp"
 #include "tcl_util.hpp"
 
 namespace millcell::tcl {
 namespace {
 
 struct WorkcellObject {
-  std::shared_ptr<const Workcell> wc;
+  std::shared_ptr<const WorkcellFile> file;  ///< the cell, its [tracker] options and collision model
+  std::shared_ptr<const Workcell> wc;        ///< file->cell
   KinematicsData data;
 };
 
@@ -147,17 +148,25 @@ int workcell_cmd(ClientData, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[]
   }
   return guarded(interp, [&] {
     auto object = std::make_unique<WorkcellObject>();
-    object->wc = std::make_shared<const Workcell>(load_workcell(Tcl_GetString(objv[2])));
+    object->file = std::make_shared<const WorkcellFile>(load_workcell_file(Tcl_GetString(objv[2])));
+    object->wc = object->file->cell;
     return create_object<workcell_object_cmd>(interp, "workcell", object.release(), delete_workcell_object);
   });
 }
 
-int get_workcell(Tcl_Interp* interp, Tcl_Obj* obj, std::shared_ptr<const Workcell>& wc) {
+int get_workcell_file(Tcl_Interp* interp, Tcl_Obj* obj, std::shared_ptr<const WorkcellFile>& file) {
   Tcl_CmdInfo info;
   if (Tcl_GetCommandInfo(interp, Tcl_GetString(obj), &info) == 0 || info.objProc != coded<workcell_object_cmd>) {
     return fail(interp, std::string("not a millcell workcell: \"") + Tcl_GetString(obj) + "\"");
   }
-  wc = static_cast<WorkcellObject*>(info.objClientData)->wc;
+  file = static_cast<WorkcellObject*>(info.objClientData)->file;
+  return TCL_OK;
+}
+
+int get_workcell(Tcl_Interp* interp, Tcl_Obj* obj, std::shared_ptr<const Workcell>& wc) {
+  std::shared_ptr<const WorkcellFile> file;
+  if (get_workcell_file(interp, obj, file) != TCL_OK) return TCL_ERROR;
+  wc = file->cell;
   return TCL_OK;
 }
 
