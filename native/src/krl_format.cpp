@@ -79,6 +79,11 @@ char* format_fixed(char* out, double value, int decimals) {
   return out;
 }
 
+std::string format_fixed(double value, int decimals) {
+  char buffer[kFixedChars];
+  return std::string(buffer, format_fixed(buffer, value, decimals));
+}
+
 namespace {
 
 char* put(char* out, const char* text) {

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "millcell/conditioning.hpp"
 #include "millcell/error.hpp"
+#include "millcell/krl_format.hpp"
 
 namespace millcell {
 namespace {
@@ -58,12 +58,6 @@ Pose dh(const Link& L, double q) {
          Eigen::Translation3d(L.a, 0.0, prismatic ? L.d + q : L.d) * Eigen::AngleAxisd(L.alpha, Eigen::Vector3d::UnitX());
 }
 
-std::string number(double v, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
-}
-
 }  // namespace
 
 const char* to_string(Unreachable cause) {
@@ -82,14 +76,14 @@ const char* to_string(Unreachable cause) {
 std::string Cause::text(const Workcell& wc) const {
   const std::string what_text = to_string(what);
   switch (what) {
-    case Unreachable::kBelowTable: return what_text + " (tip " + number(amount, 1) + " mm below)";
-    case Unreachable::kOutOfReach: return what_text + " (by " + number(amount, 1) + " mm)";
-    case Unreachable::kTooClose: return what_text + " (" + number(amount, 1) + " mm inside the arm's reach)";
-    case Unreachable::kBehindRobot: return what_text + " (" + number(amount, 1) + " mm beyond the track)";
+    case Unreachable::kBelowTable: return what_text + " (tip " + format_fixed(amount, 1) + " mm below)";
+    case Unreachable::kOutOfReach: return what_text + " (by " + format_fixed(amount, 1) + " mm)";
+    case Unreachable::kTooClose: return what_text + " (" + format_fixed(amount, 1) + " mm inside the arm's reach)";
+    case Unreachable::kBehindRobot: return what_text + " (" + format_fixed(amount, 1) + " mm beyond the track)";
     case Unreachable::kJointLimit: {
       if (joint < 0) return what_text;
       const bool linear = wc.link(joint).joint == JointKind::kPrismatic;
-      return what_text + " (" + wc.link(joint).axis + " by " + number(amount, 1) + (linear ? " mm)" : " deg)");
+      return what_text + " (" + wc.link(joint).axis + " by " + format_fixed(amount, 1) + (linear ? " mm)" : " deg)");
     }
     case Unreachable::kSingular:
       return what_text + (joint == kA5   ? " (wrist: A5 near 0)"

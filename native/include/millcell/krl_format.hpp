@@ -52,6 +52,8 @@ inline constexpr std::size_t kFixedChars = 32;
 /// would not fit comes out in the shortest exponent form, "1e+60", "inf"; KRL fields are range-checked
 /// before they get here, see check_krl_value).
 char* format_fixed(char* out, double value, int decimals);
+/// The same as a string (for messages).
+std::string format_fixed(double value, int decimals);
 
 /// The most format_lin or format_ptp ever writes (8 numbers of kFixedChars and the names).
 inline constexpr std::size_t kMotionChars = 8 * kFixedChars + 48;
