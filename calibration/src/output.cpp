@@ -98,7 +98,7 @@ std::string calibrated_workcell_text(const std::string& original, const std::str
   std::string cl;
   while (std::getline(c, cl)) os << "# " << cl << '\n';
   for (const std::string& line : lines) os << line << '\n';
-  const std::string text = os.str();
+  std::string text = os.str();  // not const: returned by move
   // The result must load and hold exactly the identified values.
   const Workcell check = parse_workcell(text, source);
   const Eigen::VectorXd values = parameter_values(check, result.parameters);
@@ -141,7 +141,7 @@ std::string machine_data_text(const Workcell& wc, const std::string& header_comm
   const Pose flip2 = table.sign > 0.0 ? rot_x_pi() : Pose::Identity();
   Pose turn = Pose::Identity();
   turn.linear() = Eigen::AngleAxisd(rad_from_deg(table.sign * table.offset), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Pose et2_ta1kr = flip2;
+  const Pose& et2_ta1kr = flip2;
   const Pose et2_tfla3 = flip2 * turn;
 
   std::ostringstream os;
