@@ -204,3 +204,6 @@ target_include_directories(krl_replay PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 # when clang-format is missing, fails then under CI). clang-tidy runs in scripts/test (scripts/lint --tidy).
 add_test(NAME lint/clang-format COMMAND ${PROJECT_SOURCE_DIR}/scripts/lint --format)
 set_tests_properties(lint/clang-format PROPERTIES SKIP_RETURN_CODE 77)
+# No C++ function or Tcl proc over 80 lines outside tests/ (Universal Ctags; skips without it, fails then under CI).
+add_test(NAME lint/function-length COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-function-length)
+set_tests_properties(lint/function-length PROPERTIES SKIP_RETURN_CODE 77)
