@@ -211,7 +211,7 @@ int post_at_line(Tcl_Interp* interp, KrlPost& post, int index, int objc, Tcl_Obj
 int post_object_cmd(ClientData cd, Tcl_Interp* interp, int objc, Tcl_Obj* const objv[]) {
   auto* self = static_cast<PostObject*>(cd);
   static const char* const kSubcommands[] = {"move",    "arc", "operation",  "line",    "comment", "commit", "discard",
-                                             "summary", "q",   "tool_frame", "warning", "report",  "spline",  nullptr};
+                                             "summary", "q",   "tool_frame", "warning", "report",  "spline", nullptr};
   static const int kArgs[] = {12, 19, 2, 3, 3, 2, 2, 2, 2, 2, 4, 4, 3};
   // clang-format off
   static const char* const kUsage[] = {
