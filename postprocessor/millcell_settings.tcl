@@ -27,7 +27,7 @@ namespace eval ::mc_settings {
         rapid_velocity  {real 1e-6 3}   m/s     0.5     "\$VEL.CP of rapids (written as LIN)"
         ptp_velocity    {real 1 100}    %       20      "velocity of the PTP motions (HOME, first point, part starts), % of BAS(#VEL_PTP)"
         max_lines       {int 0 100000000} lines 0      "split a program into NAME_000 ... above this many lines per file; 0 = the controller's (2,500 KR C2, 1,400 KR C4)"
-        max_bytes       {int 512 1000000000} bytes 1000000 "... or above this many bytes per file"
+        max_bytes       {int 2048 1000000000} bytes 1000000 "... or above this many bytes per file"
         spline          bool            -       0       "1 = KR C4 spline blocks: SLIN/SCIRC (with E1/E2) in SPLINE ... ENDSPLINE instead of LIN/CIRC, read at each operation's start; an error on a KR C2"
         memory_bytes    {int 2048 100000000000} bytes 4000000 "the controller's program memory (KSS 8.3: about 4 MB): a larger job, or a single operation larger than it, is warned"
         arc_tolerance   {real 1e-6 10}  mm      0.01    "chord tolerance of arcs when NX gives none (the arcs the arm cannot follow alone as CIRC are linearised)"
