@@ -530,6 +530,20 @@ TEST(KrlPost, WallsFirstJobPostsFromTheStartSearch) {
   EXPECT_EQ(post.failure().cause.what, Unreachable::kBelowTable);
   EXPECT_EQ(post.failure().message(*wc).rfind("target not realisable (below the table surface (tip 1500.0 mm below))", 0), 0u)
       << post.failure().message(*wc);
+  // Found before any tracking: no tracker errors ("position error 0.0000 mm after 0 iterations") in it.
+  EXPECT_EQ(post.failure().message(*wc).find("iterations"), std::string::npos) << post.failure().message(*wc);
+  EXPECT_EQ(post.failure().message(*wc).find("position error"), std::string::npos) << post.failure().message(*wc);
+  // A tracked failure keeps them.
+  PostFailure tracked = post.failure();
+  tracked.cause = Cause{};
+  tracked.result.status = TrackStatus::kJointLimit;
+  tracked.result.joint = kA2;
+  tracked.result.position_error = 371.25;
+  tracked.result.iterations = 103;
+  EXPECT_NE(tracked.message(*wc).find("(joint limit at A2)"), std::string::npos) << tracked.message(*wc);
+  EXPECT_NE(tracked.message(*wc).find("; position error 371.2500 mm, axis error 0.0000 deg after 103 iterations"),
+            std::string::npos)
+      << tracked.message(*wc);
   post.discard();
 }
 
