@@ -59,8 +59,8 @@ std::string PostFailure::message(const Workcell& wc) const {
   std::string why = to_string(result.status);
   if (result.joint >= 0 && result.joint < kNumJoints) why += " at " + wc.link(result.joint).axis;
   if (cause.what != Unreachable::kNone) why = cause.text(wc);  // no posture reaches it: the plain cause
-  std::string text = "target not realisable (" + why + "): tip (" + fmt(p_BT.x(), 4) + ", " + fmt(p_BT.y(), 4) +
-                     ", " + fmt(p_BT.z(), 4) + ") mm, axis (" + fmt(z_BT.x(), 7) + ", " + fmt(z_BT.y(), 7) + ", " +
+  std::string text = "target not realisable (" + why + "): tip (" + fmt(p_BT.x(), 4) + ", " + fmt(p_BT.y(), 4) + ", " +
+                     fmt(p_BT.z(), 4) + ") mm, axis (" + fmt(z_BT.x(), 7) + ", " + fmt(z_BT.y(), 7) + ", " +
                      fmt(z_BT.z(), 7) + ") in {B}";
   // A cause found before any tracking (a tip below the table) has no tracker errors to show.
   if (result.iterations == 0) return text;

@@ -141,6 +141,41 @@ TEST(StartSearch, CausesOfUnreachableTargets) {
   EXPECT_EQ(high.cause.what, Unreachable::kOutOfReach);
 }
 
+// A wrist singularity the redundancy cannot avoid: the cell with a straight spindle holder (A6's alpha 0:
+// the tool axis is A6's, so the free spin only turns A6), track and table locked, and the tip and axis of
+// a posture with A5 = 0: every roll gives A5 = 0, so the cause is "singular" at the wrist, and the tracker
+// from HOME stops there with the wrist about to flip.
+TEST(StartSearch, SingularWristIsNamed) {
+  std::ifstream in(MILLCELL_SOURCE_DIR "/examples/workcells/idf_upv_kr15_2.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string tilt = "alpha = 0.3564";
+  ASSERT_NE(s.find(tilt), std::string::npos);
+  s.replace(s.find(tilt), tilt.size(), "alpha = 0.0");
+  const Workcell wc = parse_workcell(s, "straight.toml");
+  JointVector axes = wc.axes_from_joints(wc.home());
+  axes[kA2] = -40.0;
+  axes[kA3] = 60.0;
+  axes[kA4] = 30.0;
+  axes[kA5] = 0.0;
+  KinematicsData data;
+  const Pose X = forward_kinematics(wc, data, wc.joints_from_axes(axes));
+  ASSERT_LT(inverse_condition_number(arm_jacobian(data), wc.characteristic_length()), 1e-9);
+  const Target t{X.translation(), X.linear().col(2)};
+  TrackerOptions locked;
+  locked.lock_external = true;
+  StartSearch search(wc, locked);
+  const StartResult r = search.find(t, wc.home());
+  EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.cause.what, Unreachable::kSingular);
+  EXPECT_EQ(r.cause.joint, kA5);
+  EXPECT_EQ(r.cause.text(wc), "singular (wrist: A5 near 0)");
+  PathTracker tracker(wc, locked);
+  const TrackResult& tr = tracker.track(t);
+  EXPECT_EQ(tr.status, TrackStatus::kSingular) << tr.reason;
+}
+
 namespace {
 
 // The example cell with an endless table.
