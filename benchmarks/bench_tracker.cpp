@@ -18,6 +18,7 @@
 #include <kdl/chainiksolvervel_pinv.hpp>
 #include <kdl/chainiksolvervel_pinv_nso.hpp>
 
+#include "millcell/collision.hpp"
 #include "millcell/example_paths.hpp"
 #include "millcell/job_check.hpp"
 #include "millcell/kinematics.hpp"
@@ -184,10 +185,13 @@ BENCHMARK(BM_kdl_lma)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 }  // namespace
 
 // The global start posture's search (start_search.hpp), per start: the walls-first point of issue 13,
-// the EPS block's first wall point and a far-wall point, from HOME, in turn.
+// the EPS block's first wall point and a far-wall point, from HOME, in turn; without (arg 0) and with (1)
+// the collision check skipping colliding candidates.
 void BM_start_search(benchmark::State& state) {
   const Workcell& wc = cell();
   StartSearch search(wc, TrackerOptions{});
+  CollisionChecker checker(wc, default_collision_model(wc));
+  if (state.range(0) != 0) search.set_collision(&checker);
   const Target targets[] = {{Eigen::Vector3d(560.0, -440.0, 150.0), Eigen::Vector3d::UnitX()},
                             {Eigen::Vector3d(-510.0, 0.0, 250.0), Eigen::Vector3d(-1.0, 0.0, -0.6).normalized()},
                             {Eigen::Vector3d(0.0, 510.0, 100.0), Eigen::Vector3d::UnitY()}};
@@ -200,7 +204,7 @@ void BM_start_search(benchmark::State& state) {
   }
   state.counters["candidates"] = candidates;
 }
-BENCHMARK(BM_start_search)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_start_search)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // The whole-job check (job_check.hpp, millcell-post --check and millcell-place's passes) on the terrain
 // raster as a job: the tracker with the fresh-start logic, without (arg 0) and with (1) the collision check.

@@ -54,7 +54,10 @@ std::string unmet_line(const std::string& file, const UnmetRange& range, const W
 
 JobCheck::JobCheck(const Job& job)
     : job_(job), tracker_(*job.wc, job.tracker), start_(*job.wc, job.tracker) {
-  if (job.collision) collision_ = std::make_unique<CollisionChecker>(*job.wc, *job.collision);
+  if (job.collision) {
+    collision_ = std::make_unique<CollisionChecker>(*job.wc, *job.collision);
+    start_.set_collision(collision_.get());  // re-seeds avoid colliding postures
+  }
 }
 
 const TrackResult* JobCheck::point(const Target& target, bool fresh, bool& restarted, PointCause& why) {

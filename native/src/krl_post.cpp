@@ -97,7 +97,10 @@ KrlPost::KrlPost(std::shared_ptr<const Workcell> wc, PostOptions options)
   }
   // The trace is staged with the first row (no file before the first write); its path is checked now.
   if (!options_.trace_path.empty()) OutputSet::check_target(path_from_utf8(options_.trace_path));
-  if (options_.collision) collision_ = std::make_unique<CollisionChecker>(*wc_, *options_.collision);
+  if (options_.collision) {
+    collision_ = std::make_unique<CollisionChecker>(*wc_, *options_.collision);
+    start_.set_collision(collision_.get());  // fresh starts avoid colliding postures
+  }
   if (!options_.report_dir.empty()) {
     if (!report_available()) throw InputError(std::string("report: ") + report_unavailable_reason());
     check_report_dir(options_.report_dir);

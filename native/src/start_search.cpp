@@ -269,12 +269,18 @@ StartSearch::Eval StartSearch::evaluate(const Target& target, double q_table, do
   return e;
 }
 
+bool StartSearch::collides() {
+  return collision_ != nullptr && collision_->check_frames(data_).distance < 0.0;
+}
+
 // What the grid pass leaves for the refinement and for the cause.
 struct StartSearch::Scan {
   std::array<Eval, 3> best;  // the three cheapest feasible, for the refinement
   std::array<Eigen::Vector3d, 3> best_at;
   Eigen::Vector3d step = Eigen::Vector3d::Zero();  // the grid's steps: table, track, roll
   double e_lo = 0.0, e_hi = 0.0;                   // the track's searched travel
+  Eval colliding;            // the cheapest feasible candidate that collides, and where
+  Eigen::Vector3d colliding_at = Eigen::Vector3d::Zero();
   Eval least_over;           // in reach, the smallest limit violation
   double min_excess = kInf;  // smallest reach excess (out of reach) over the grid
   double max_inside = -kInf; // largest (negative) excess when inside the folded reach
@@ -319,6 +325,14 @@ void StartSearch::scan(const Target& target, const JointVector& q_prev, Scan& g,
           g.singular_joint = e.singular;
           continue;
         }
+        if (e.cost >= g.best[2].cost) continue;
+        if (collides()) {
+          if (e.cost < g.colliding.cost) {
+            g.colliding = e;
+            g.colliding_at = at;
+          }
+          continue;
+        }
         for (int b = 0; b < 3; ++b) {
           if (e.cost < g.best[b].cost) {
             for (int c = 2; c > b; --c) {
@@ -353,7 +367,7 @@ StartSearch::Eval StartSearch::refine(const Target& target, const JointVector& q
           if (c == 1 && (p[1] < g.e_lo || p[1] > g.e_hi)) continue;
           const Eval e = evaluate(target, p[0], p[1], p[2], q_prev);
           ++candidates;
-          if (e.feasible && e.cost < cur.cost) {
+          if (e.feasible && e.cost < cur.cost && !collides()) {
             cur = e;
             at = p;
           }
@@ -397,6 +411,10 @@ StartResult StartSearch::find(const Target& target_in, const JointVector& q_prev
   if (!supported_) return out;
   Scan g;
   scan(target, q_prev, g, out.candidates);
+  if (!g.best[0].feasible && g.colliding.feasible) {  // every feasible candidate collides: the cheapest
+    g.best[0] = g.colliding;
+    g.best_at[0] = g.colliding_at;
+  }
   if (!g.best[0].feasible) {
     out.cause = cause_of(target, g);  // nothing fits: the plain cause
     return out;

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "millcell/collision.hpp"
 #include "millcell/example_paths.hpp"
 #include "millcell/kinematics.hpp"
 #include "millcell/start_search.hpp"
@@ -139,6 +140,32 @@ TEST(StartSearch, CausesOfUnreachableTargets) {
   EXPECT_GT(far.cause.amount, 1000.0);
   const StartResult high = s.find(Target{Eigen::Vector3d(0, 0, 4000), Eigen::Vector3d::UnitZ()}, home);
   EXPECT_EQ(high.cause.what, Unreachable::kOutOfReach);
+}
+
+// With a collision checker the search skips colliding postures: tool tips 60 mm above the table centre,
+// the axis 10 deg above the horizontal, where the cheapest posture without the check has the arm in the
+// table disk; with it, a posture that meets the target exactly without collision.
+TEST(StartSearch, CollidingStartsAreSkipped) {
+  const Workcell& wc = cell();
+  CollisionChecker checker(wc, default_collision_model(wc));
+  StartSearch plain(wc, TrackerOptions{});
+  StartSearch aware(wc, TrackerOptions{});
+  aware.set_collision(&checker);
+  const double c = std::cos(rad_from_deg(10.0));
+  const double s = std::sin(rad_from_deg(10.0));
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(c, 0, s), Eigen::Vector3d(0, c, s), Eigen::Vector3d(-c, 0, s)}) {
+    const Target t{Eigen::Vector3d(0.0, 0.0, 60.0), axis};
+    const StartResult p = plain.find(t, wc.home());
+    ASSERT_TRUE(p.found);
+    EXPECT_LT(checker.check(p.q).distance, 0.0) << axis.transpose();
+    const StartResult a = aware.find(t, wc.home());
+    ASSERT_TRUE(a.found) << axis.transpose();
+    EXPECT_GE(checker.check(a.q).distance, 0.0) << axis.transpose();
+    KinematicsData data;
+    const Pose X = forward_kinematics(wc, data, a.q);
+    EXPECT_LT((X.translation() - t.p_BT).norm(), 1e-6);
+    EXPECT_LT(axis_angle(X.linear().col(2), t.z_BT), 1e-9);
+  }
 }
 
 // A wrist singularity the redundancy cannot avoid: the cell with a straight spindle holder (A6's alpha 0:

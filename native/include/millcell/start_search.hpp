@@ -15,6 +15,8 @@
 // condition number (tracker.hpp), d the distance from the previous posture in the tracker's joint
 // metric |S_q dq| (spin excluded). So margins beyond the tracker's limit zone and w beyond its
 // conditioning threshold are "good enough" and the nearest such posture wins.
+// With a collision checker, colliding candidates are skipped (checked only for a candidate that would
+// enter the best three or improve the refinement, so a few dozen checks per start).
 // Deterministic: a fixed grid, fixed order, ties to the first found.
 //
 // When no candidate is feasible the search says why, in the order a user would check: the tip below the
@@ -26,6 +28,7 @@
 
 #include <string>
 
+#include "millcell/collision.hpp"
 #include "millcell/kinematics.hpp"
 #include "millcell/tracker.hpp"
 #include "millcell/workcell.hpp"
@@ -77,6 +80,11 @@ class StartSearch {
   /// The best start posture for `target` near `q_prev` (the posture the robot comes from).
   StartResult find(const Target& target, const JointVector& q_prev);
 
+  /// With a collision checker (nullptr: none; the caller's, which must outlive the search) a colliding
+  /// candidate never becomes one of the best three nor a step of the refinement; only when every feasible
+  /// candidate collides is the cheapest colliding one returned (the caller's check then reports it).
+  void set_collision(CollisionChecker* checker) { collision_ = checker; }
+
   /// The closed-form arm solution on the search's branch for table angle, track position and tool roll
   /// (DH units, rad): false if the wrist centre is out of the arm's reach. q's A1..A6 filled, E2/E1 set,
   /// spin 0; not checked against limits. `reach_excess` > 0: the wrist centre is that far beyond the
@@ -101,6 +109,8 @@ class StartSearch {
   Cause cause_of(const Target& target, const Scan& g) const;
   Eval evaluate(const Target& target, double q_table, double q_track, double roll, const JointVector& q_prev);
   double cost_of(const JointVector& q, const JointVector& q_prev, double& margin, double& w);
+  // Whether the posture evaluate() just computed (its frames in data_) collides.
+  bool collides();
 
   const Workcell& wc_;
   TrackerOptions tracker_;
@@ -115,6 +125,7 @@ class StartSearch {
   double beta_ = 0.0;   // forearm angle offset
   double l3_ = 0.0;     // forearm length (A3 to the wrist centre)
   Pose A_spin_inv_;     // the spin link's constant transform, inverted (roll 0)
+  CollisionChecker* collision_ = nullptr;
 };
 
 /// One step of the post's tracking (KrlPost and JobCheck share it): the target tracked from the tracker's
