@@ -30,7 +30,7 @@ std::string number(double v, int precision = 3) {
 class Problem {
  public:
   Problem(const Setup& setup, const std::vector<Observation>& obs)
-      : setup_(setup), obs_(obs), model_(std::make_shared<const Setup>(setup)),
+      : obs_(obs), model_(std::make_shared<const Setup>(setup)),
         W_(static_cast<Eigen::Index>(obs.size()), static_cast<Eigen::Index>(setup.parameters.size())),
         r_(static_cast<Eigen::Index>(obs.size())) {}
 
@@ -46,7 +46,6 @@ class Problem {
   const Eigen::VectorXd& r() const { return r_; }
 
  private:
-  const Setup& setup_;
   const std::vector<Observation>& obs_;
   MeasurementModel model_;
   Eigen::MatrixXd W_;
@@ -147,7 +146,7 @@ void warn_coverage(const std::vector<Observation>& observations, CalibrationResu
     if (std::find(planes.begin(), planes.end(), ob.plane) == planes.end()) planes.push_back(ob.plane);
   }
   if (configs.size() == 1) {
-    res.warnings.push_back("all readings come from one external configuration: the motion of the track and the table "
+    res.warnings.emplace_back("all readings come from one external configuration: the motion of the track and the table "
                            "is not observed, so errors of their axes cannot be told from a displaced arm base (the "
                            "paper uses two configurations)");
   }
@@ -236,7 +235,7 @@ class Iterations {
 
   // delta_beta = W+ delta_p on the column-scaled (and weighted) W (eq. 9).
   Eigen::VectorXd gauss_newton(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& scale) {
-    const Eigen::VectorXd trial = apply(A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b), scale);
+    Eigen::VectorXd trial = apply(A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b), scale);
     problem_.evaluate(model(trial), true);
     lambda_ = 0.0;
     return trial;
@@ -310,7 +309,7 @@ void estimate_uncertainty(const Workcell& nominal, const Problem& problem, const
   const Eigen::VectorXd& sv = svd.singularValues();
   const Eigen::Index used = (w.array() > 0.0).count();
   res.sigma = std::sqrt(weighted_cost(problem.r(), w) / static_cast<double>(std::max<Eigen::Index>(used - p, 1)));
-  const Eigen::MatrixXd V = svd.matrixV();
+  const Eigen::MatrixXd& V = svd.matrixV();
   const Eigen::MatrixXd cov_s = V * sv.array().inverse().square().matrix().asDiagonal() * V.transpose();
   const Eigen::MatrixXd cov = res.sigma * res.sigma * scale.asDiagonal() * cov_s * scale.asDiagonal();
   for (Eigen::Index a = 0; a < p; ++a) {

@@ -75,7 +75,7 @@ IkResult ArmIk::solve(const Pose& X_BS, double q_table, double q_track) {
     // Homogenised Jacobian of frame S w.r.t. A1..A6: rows [v / L; w].
     Eigen::Matrix<double, 6, 6> J;
     for (int j = 0; j < kNumArmJoints; ++j) {
-      const Pose& F = data_.X_BF[static_cast<std::size_t>(kFirstArmJoint + j)];
+      const Pose& F = data_.X_BF[static_cast<std::size_t>(kFirstArmJoint) + static_cast<std::size_t>(j)];
       const Eigen::Vector3d z = F.linear().col(2);
       J.col(j).head<3>() = z.cross(X.translation() - F.translation()) / L;
       J.col(j).tail<3>() = z;
@@ -219,7 +219,7 @@ double MeasurementModel::predict(const Workcell& wc, const Observation& obs, Eig
     double value = 0.0;
     if (p.link < 8) {  // link 9 (the virtual spin) does not carry the laser
       const Pose& before = data_.X_BF[static_cast<std::size_t>(p.link)];
-      const Pose& after = data_.X_BF[static_cast<std::size_t>(p.link + 1)];
+      const Pose& after = data_.X_BF[static_cast<std::size_t>(p.link) + 1];
       Eigen::Vector3d d_o = Eigen::Vector3d::Zero();
       Eigen::Vector3d d_u = Eigen::Vector3d::Zero();
       switch (p.field) {

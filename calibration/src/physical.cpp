@@ -68,7 +68,7 @@ std::string spread_along(const Eigen::Vector3d& n, const Eigen::Vector3d& track)
 
 std::string correlation_explanation(const Workcell& wc, const ParameterId& a, const ParameterId& b, double correlation) {
   KinematicsData data;
-  JointVector q = wc.home();
+  const JointVector& q = wc.home();
   JointVector axes = wc.axes_from_joints(q);
   axes[kTable] = 0.0;
   axes[kTrack] = 0.0;

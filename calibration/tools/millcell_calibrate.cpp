@@ -221,6 +221,7 @@ int run_calibrate(int argc, char** argv) {
     for (auto& [name, text] : report_files(run)) files.emplace_back((dir / name).string(), std::move(text));
   }
   std::vector<std::pair<std::filesystem::path, std::string>> outputs;
+  outputs.reserve(files.size());
   for (const auto& [path, text] : files) outputs.emplace_back(path_from_utf8(path), text);
   write_files_together(outputs);  // all of them or none
   if (!args.count("--quiet")) {

@@ -134,7 +134,8 @@ CollisionModel default_collision_model(const Workcell& wc) {
   add("forearm (A4)", kA4, a4[0], a4[2], 90.0, false);
   add("wrist (A5)", kA5, a5[2], a5[2], 90.0, false);
   // A6's d part runs from the wrist centre along the A6 axis to the spindle's reference point (frame 8).
-  const Eigen::Vector3d wrist = a6[0], tip = a6[2];
+  const Eigen::Vector3d& wrist = a6[0];
+  const Eigen::Vector3d& tip = a6[2];
   const double length = (tip - wrist).norm();
   const Eigen::Vector3d flange_end = length > 150.0 ? wrist + (tip - wrist) * (150.0 / length) : tip;
   add("flange", kA6, wrist, flange_end, 80.0, false);
@@ -235,7 +236,7 @@ Clearance CollisionChecker::check(const JointVector& q, std::vector<int>* collid
 }
 
 double CollisionChecker::capsule_distance(const Capsule& c, const KinematicsData& data, Obstacle& which) const {
-  const Pose& X = data.X_BF[static_cast<std::size_t>(c.link + 1)];
+  const Pose& X = data.X_BF[static_cast<std::size_t>(c.link) + 1];
   const Eigen::Vector3d a = X * c.a, b = X * c.b;
   const CollisionScene& s = model_.scene;
   double best = capsule_disk_distance(a, b, c.radius, s.table_radius, s.table_thickness);
@@ -265,7 +266,7 @@ Clearance CollisionChecker::check_frames(const KinematicsData& data, std::vector
   for (std::size_t i = 0; i < model_.capsules.size(); ++i) {
     const Capsule& c = model_.capsules[i];
     // A lower bound from the bounding sphere; the disk and box bounds use their own signed distances.
-    const Pose& X = data.X_BF[static_cast<std::size_t>(c.link + 1)];
+    const Pose& X = data.X_BF[static_cast<std::size_t>(c.link) + 1];
     const Eigen::Vector3d mid = X * (0.5 * (c.a + c.b));
     const double reach = 0.5 * (c.b - c.a).norm() + c.radius;
     double bound = cylinder_sdf(mid, s.table_radius, s.table_thickness);

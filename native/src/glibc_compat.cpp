@@ -15,11 +15,11 @@
 #include <elf.h>
 #include <link.h>
 #include <pthread.h>
-#include <signal.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <csignal>  // sigset_t (POSIX, through <signal.h>)
 #include <cstdint>
 
 #define MILLCELL_HIDDEN extern "C" __attribute__((visibility("hidden")))

@@ -36,7 +36,7 @@ const Pose& forward_kinematics(const Workcell& wc, KinematicsData& data, const J
     R.col(0) = x1;
     R.col(1) = ca * y1 + sa * z0;
     R.col(2) = -sa * y1 + ca * z0;
-    Pose& X = data.X_BF[static_cast<std::size_t>(i + 1)];
+    Pose& X = data.X_BF[static_cast<std::size_t>(i) + 1];
     X.linear() = R;
     X.translation() = p;
     X.makeAffine();

@@ -295,7 +295,7 @@ bool KrlPost::realise(long cl_line, std::string_view event, const Eigen::Vector3
   return write_lin(cl_line, event, target, *tracked, 0);
 }
 
-bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& target, TrackResult r, int depth) {
+bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& target, const TrackResult& r, int depth) {
   // Halvings before giving up: a motion cut into 1024 LINs that still fails has a cause no point fixes.
   static constexpr int kMaxDepth = 10;
   const InterpolationResult c = interpolation_.lin(last_q_, r.q);

@@ -304,7 +304,7 @@ fs::path staging_for(OutputSet::State& s, const std::string& name, const fs::pat
   for (const fs::path& staging : s.stagings) {
     if (staging.parent_path() == base) return staging;
   }
-  const fs::path staging = base / path_from_utf8(staging_prefix(name) + s.token);
+  fs::path staging = base / path_from_utf8(staging_prefix(name) + s.token);
   std::string list;
   for (std::size_t i = 1; i < s.stagings.size(); ++i) list += shown(s.stagings[i]) + "\n";
   write_file_atomically(s.stagings.front() / kDirs, list + shown(staging) + "\n");
@@ -353,7 +353,7 @@ fs::path OutputSet::add(const fs::path& target, bool entry) {
       throw InputError(shown(t) + ": written by one run beside " + shown(f.target) + ", a name that differs only in case");
     }
   }
-  const fs::path staged = staging_for(*state_, name_, t.parent_path()) / "new" / t.filename();
+  fs::path staged = staging_for(*state_, name_, t.parent_path()) / "new" / t.filename();
   state_->files.push_back({t, staged, entry});
   return staged;
 }

@@ -2,6 +2,7 @@
 #include "platform.hpp"
 
 #include <cerrno>
+#include <csignal>  // POSIX signal calls on Linux (<signal.h>)
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -16,7 +17,6 @@
 #include <windows.h>
 #else
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>

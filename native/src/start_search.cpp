@@ -74,7 +74,7 @@ const char* to_string(Unreachable cause) {
 }
 
 std::string Cause::text(const Workcell& wc) const {
-  const std::string what_text = to_string(what);
+  std::string what_text = to_string(what);
   switch (what) {
     case Unreachable::kBelowTable: return what_text + " (tip " + format_fixed(amount, 1) + " mm below)";
     case Unreachable::kOutOfReach: return what_text + " (by " + format_fixed(amount, 1) + " mm)";

@@ -152,7 +152,7 @@ class KrlPost {
   bool realise(long cl_line, std::string_view event, const Eigen::Vector3d& p_P, const Eigen::Vector3d& z_P);
   // The LIN from the last written posture to r (tracked to target), with the tracked points that the
   // controller's interpolation needs before it (bisection, `depth` halvings so far).
-  bool write_lin(long cl_line, std::string_view event, const Target& target, TrackResult r, int depth);
+  bool write_lin(long cl_line, std::string_view event, const Target& target, const TrackResult& r, int depth);
   // Writes one tracked point (PTP or LIN), its summary, report and trace entries.
   // A CIRC through the posture aux when given; `length` the motion's path length when not the chord.
   bool emit(long cl_line, std::string_view event, const Target& target, const TrackResult& r, bool ptp,

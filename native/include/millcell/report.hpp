@@ -133,7 +133,6 @@ class JobRecorder {
   double motion_time_ = 0.0;  // [s] at the programmed velocities
   double path_length_ = 0.0;  // [mm]
   JointVector last_axes_ = JointVector::Zero();
-  double last_theta_m_ = 0.0;
   Eigen::Vector3d last_p_floor_ = Eigen::Vector3d::Zero();
   std::vector<std::pair<long, std::string>> operations_;
   std::vector<std::pair<long, std::string>> warnings_;
