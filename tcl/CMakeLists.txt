@@ -63,10 +63,13 @@ set(MILLCELL_POST_DATADIR ${CMAKE_INSTALL_DATADIR}/millcell)
 configure_file(millcell-post.in ${CMAKE_CURRENT_BINARY_DIR}/millcell-post.installed @ONLY)
 install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/millcell-post.installed DESTINATION ${CMAKE_INSTALL_BINDIR}
         RENAME ${post_script})
-# millcell-place: millcell-post's front end in place mode (it sources the script beside it).
+# millcell-place: millcell-post's front end in place mode (it sources the script beside it); on Windows
+# millcell-place.tcl, started by millcell-place.bat like millcell-post's.
 set(place_script millcell-place)
 if(WIN32)
   set(place_script millcell-place.tcl)
+  configure_file(millcell-place.bat ${PROJECT_BINARY_DIR}/bin/millcell-place.bat COPYONLY)
+  install(PROGRAMS millcell-place.bat DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 set(MILLCELL_POST_SCRIPT ${post_script})
 configure_file(millcell-place.in ${PROJECT_BINARY_DIR}/bin/${place_script} @ONLY

@@ -36,7 +36,7 @@ add_test(NAME windows/wine-prefix
                  -- ${MILLCELL_WINESERVER} ${MILLCELL_WINE} ${PROJECT_BINARY_DIR}/bin/millcell-info.exe)
 set_tests_properties(windows/wine-prefix PROPERTIES FIXTURES_SETUP wine ENVIRONMENT "${wine_env}")
 
-foreach(case IN ITEMS package eps_block nx_samples replace bad_output calibration)
+foreach(case IN ITEMS package eps_block nx_samples replace bad_output calibration launchers)
   add_test(NAME windows/${case} COMMAND ${MILLCELL_HOST_TCLSH} ${CMAKE_CURRENT_SOURCE_DIR}/wine_cases.tcl ${case}
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(windows/${case} PROPERTIES FIXTURES_REQUIRED wine ENVIRONMENT "${wine_env}"

@@ -8,6 +8,8 @@
 # bad_output   output path a file, an existing read-only target, a read-only folder, names with spaces
 #              and non-ASCII characters - on Linux and under Wine: exit 1 naming the path, old output kept
 # calibration  millcell-calibrate.exe on the calibration example: the Linux numbers to 1e-9
+# launchers    millcell-post.bat and millcell-place.bat through cmd.exe (MILLCELL_TCLSH = tclsh86.exe):
+#              --help exits 0 with the usage, a bad option 2; millcell-place.bat's placements = Linux's
 # Environment: MILLCELL_WINE, MILLCELL_WIN_TCLSH, MILLCELL_WIN_BUILD, MILLCELL_LINUX_BUILD,
 # MILLCELL_SOURCE_DIR, MILLCELL_SAMPLES_DIR, WINEPREFIX (CTest sets them).
 package require Tcl 8.6
@@ -78,6 +80,33 @@ proc post_both {name input args} {
     check {$rc == 0} "$name under Wine: exit $rc: $out"
     same_krl $l $w $name
     return $w
+}
+
+# A .bat launcher of bin/ through Wine's cmd.exe, with MILLCELL_TCLSH naming the cross-built tclsh86.exe.
+proc windows_bat {name args} {
+    set ::env(MILLCELL_TCLSH) [windows_path $::win_tclsh]
+    set r [wine cmd /c [windows_path [file join $::win_build bin $name.bat]] {*}$args]
+    unset ::env(MILLCELL_TCLSH)
+    return $r
+}
+proc windows_path {path} { return Z:[string map {/ \\} [file normalize $path]] }
+
+proc case_launchers {} {
+    foreach name {millcell-post millcell-place} {
+        lassign [windows_bat $name --help] rc out
+        check {$rc == 0} "$name.bat --help: exit $rc: $out"
+        check {[string match "usage: $name *" $out]} "$name.bat --help: not the usage: $out"
+        lassign [windows_bat $name --no-such-option] rc out
+        check {$rc == 2} "$name.bat --no-such-option: exit $rc (expected 2): $out"
+        puts "$name.bat: --help exit 0, a bad option exit 2"
+    }
+    set input [file join $::source_dir examples toolpaths eps_block.cls]
+    lassign [run [file join $::linux_build bin millcell-place] --quiet --on-table $input] rc linux
+    check {$rc == 0} "millcell-place on Linux: exit $rc: $linux"
+    lassign [windows_bat millcell-place --quiet --on-table $input] rc windows
+    check {$rc == 0} "millcell-place.bat: exit $rc: $windows"
+    check {[string map {\r {}} $windows] eq $linux} "millcell-place.bat's placements differ:\n  Linux:   $linux\n  Windows: $windows"
+    puts "millcell-place.bat: [llength [split [string trim $linux] \n]] placement(s), as on Linux"
 }
 
 proc case_package {} {
