@@ -135,7 +135,12 @@ class Simulator {
     forward_kinematics(truth_, data_, q);
     Ray ray = laser_ray(data_, setup_.laser);
     if (protocol_.repeatability > 0.0) {
-      ray.origin += protocol_.repeatability * Eigen::Vector3d(g(rng_), g(rng_), g(rng_));
+      // One statement per draw: the order of a call's arguments is the compiler's (GCC went z, y, x,
+      // clang x, y, z: the bundled example's readings differed). This is GCC's order, the example's.
+      const double dz = g(rng_);
+      const double dy = g(rng_);
+      const double dx = g(rng_);
+      ray.origin += protocol_.repeatability * Eigen::Vector3d(dx, dy, dz);
     }
     double t = ray_plane_distance(ray, plane);
     if (protocol_.noise > 0.0) t += protocol_.noise * g(rng_);

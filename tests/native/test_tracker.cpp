@@ -22,12 +22,17 @@ using namespace millcell;
 
 // Counting allocator (glibc): every malloc of this process while g_count_mallocs is set is counted, so a
 // test can prove that tracking allocates nothing per target. (Not under AddressSanitizer, which owns
-// malloc itself.)
+// malloc itself: GCC says so by __SANITIZE_ADDRESS__, clang 14 only by __has_feature.)
 namespace {
 bool g_count_mallocs = false;
 long g_mallocs = 0;
 }  // namespace
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MILLCELL_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(MILLCELL_UNDER_ASAN)
 #define MILLCELL_COUNTS_MALLOC 1
 extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* malloc(std::size_t size) noexcept {
