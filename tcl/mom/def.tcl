@@ -45,6 +45,7 @@ namespace eval ::mom::def {
     variable line_start ""           ;# MOM_add_to_line_buffer start|end: the next line
     variable line_end ""
     variable line_leader {off ""}    ;# MOM_set_line_leader: {always|once|off string}
+    variable loading {}              ;# the files being read (normalised), the outermost first
 }
 
 # ---- parsing ------------------------------------------------------------------------------------------
@@ -165,22 +166,65 @@ proc ::mom::def::parse_format {spec file line} {
 
 # Loads a .def file (and its INCLUDEs) into the engine; a later file overrides earlier definitions.
 proc ::mom::def::load {file {reset 1}} {
+    if {$reset} { reset }
+    if {[catch {read_text $file} text]} {
+        return -code error -errorcode {MILLCELL DEF} "$file: cannot read definition file: $text"
+    }
+    return [definitions $file $text]
+}
+
+# Forgets every definition (a new top-level .def file).
+proc ::mom::def::reset {} {
     variable machine; variable separator; variable eol; variable seq_block; variable seq
     variable seq_on; variable seq_count; variable fmt; variable addr; variable block
-    if {$reset} {
-        set machine ""; set separator " "; set eol ""; set seq_block ""; set seq {10 10 1 99999}
-        set seq_on 0; set seq_count 0
-        variable block_buffer; variable line_start; variable line_end; variable line_leader
-        array unset block_buffer
-        set line_start ""; set line_end ""; set line_leader {off ""}
-        array unset fmt; array unset addr; array unset block
-        array set fmt {}; array set addr {}; array set block {}
+    variable block_buffer; variable line_start; variable line_end; variable line_leader
+    set machine ""; set separator " "; set eol ""; set seq_block ""; set seq {10 10 1 99999}
+    set seq_on 0; set seq_count 0
+    array unset block_buffer
+    set line_start ""; set line_end ""; set line_leader {off ""}
+    array unset fmt; array unset addr; array unset block
+    array set fmt {}; array set addr {}; array set block {}
+}
+
+# The text of a definition file, or an error saying why it cannot be read (the system's reason: a
+# missing file, a directory).
+proc ::mom::def::read_text {file} {
+    if {[catch {open $file r} ch opts] == 0} {
+        set rc [catch {read $ch} text opts]
+        close $ch
+        if {!$rc} { return $text }
     }
-    if {[catch {open $file r} ch]} {
-        return -code error -errorcode {MILLCELL DEF} "$file: cannot open definition file: $ch"
+    set code [dict get $opts -errorcode]
+    set why [expr {[lindex $code 0] eq "POSIX" ? [lindex $code 2] : [dict get $opts -errorinfo]}]
+    return -code error -errorcode {MILLCELL DEF} [string tolower $why 0 0]
+}
+
+# INCLUDE NAME at FILE:LINE: NAME relative to the including file. A file that cannot be read or is
+# being read already (an INCLUDE cycle, which would never end) is an error at the INCLUDE.
+proc ::mom::def::include {file line name} {
+    variable loading
+    set path $name
+    if {[file pathtype $path] eq "relative"} { set path [file join [file dirname $file] $path] }
+    if {[file normalize $path] in $loading} {
+        fail $file $line "INCLUDE '[excerpt $name]': the file is being read already (an INCLUDE cycle)"
     }
-    set text [read $ch]
-    close $ch
+    if {[catch {read_text $path} text]} { fail $file $line "INCLUDE '[excerpt $name]': cannot read $path: $text" }
+    definitions $path $text
+}
+
+# Reads the definitions of `file` (its `text`) into the engine, the file on the stack of those being read.
+proc ::mom::def::definitions {file text} {
+    variable loading
+    lappend loading [file normalize $file]
+    try {
+        return [parse_definitions $file $text]
+    } finally {
+        set loading [lrange $loading 0 end-1]
+    }
+}
+
+proc ::mom::def::parse_definitions {file text} {
+    variable machine; variable seq_block; variable seq_on; variable block
     if {[catch {tokenize $text $file} tokens]} {
         if {[llength $tokens] == 3} { fail {*}$tokens }
         return -code error $tokens
@@ -201,12 +245,7 @@ proc ::mom::def::load {file {reset 1}} {
                 incr i
             }
             INCLUDE {
-                set files [expect_group $tokens i $file $line INCLUDE]
-                foreach f $files {
-                    set path [lindex $f 1]
-                    if {[file pathtype $path] eq "relative"} { set path [file join [file dirname $file] $path] }
-                    load $path 0
-                }
+                foreach f [expect_group $tokens i $file $line INCLUDE] { include $file $line [lindex $f 1] }
             }
             FORMATTING {
                 set body [expect_group $tokens i $file $line FORMATTING]
