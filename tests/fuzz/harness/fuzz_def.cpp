@@ -83,7 +83,9 @@ Tcl_Interp* interpreter() {
   return interp;
 }
 
-bool starts_with(const std::string& text, const std::string& prefix) { return text.compare(0, prefix.size(), prefix) == 0; }
+bool starts_with(const std::string& text, const std::string& prefix) {
+  return text.compare(0, prefix.size(), prefix) == 0;
+}
 
 // The file an error message begins with ("FILE:LINE: why" or "FILE: why"): the input, or a regular file
 // other than it (an included one: its own errors name it).
