@@ -10,6 +10,7 @@
 #include "millcell/atomic_file.hpp"
 #include "millcell/calibration.hpp"
 #include "millcell/error.hpp"
+#include "millcell/krl_format.hpp"
 
 namespace millcell::calibration {
 
@@ -36,15 +37,6 @@ std::vector<std::string> split(const std::string& line) {
     start = comma + 1;
   }
   return out;
-}
-
-// Formats with enough digits that the value reads back exactly as the simulator used it.
-std::string fmt(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s = buf;
-  if (s == "-0" || s.find_first_not_of("-0.") == std::string::npos) s = s.substr(s[0] == '-' ? 1 : 0);
-  return s;
 }
 
 }  // namespace
@@ -212,11 +204,12 @@ std::string format_readings(const std::vector<Reading>& rows, const Setup& setup
   os << '\n';
   for (const Reading& r : rows) {
     os << r.config << ',' << setup.planes[static_cast<std::size_t>(r.plane)].name;
-    for (std::size_t k = 0; k < 6; ++k) os << ',' << fmt(r.xyzabc[k], k < 3 ? 4 : 6);
-    os << ',' << fmt(r.e1, 4) << ',' << fmt(r.e2, 6) << ',';
-    if (r.reading) os << fmt(*r.reading, 9);
+    // Fixed decimals, no "-0" (format_fixed); the simulator rounds its poses to the same text (as_written).
+    for (std::size_t k = 0; k < 6; ++k) os << ',' << format_fixed(r.xyzabc[k], k < 3 ? 4 : 6);
+    os << ',' << format_fixed(r.e1, 4) << ',' << format_fixed(r.e2, 6) << ',';
+    if (r.reading) os << format_fixed(*r.reading, 9);
     if (arm) {
-      for (double a : *r.arm_axes) os << ',' << fmt(a, 9);
+      for (double a : *r.arm_axes) os << ',' << format_fixed(a, 9);
     }
     os << '\n';
   }

@@ -2,12 +2,12 @@
 // it on the true model as the sensor would (range, resolution, noise, unmodelled arm errors,
 // repeatability, optional outliers).
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <random>
 
 #include "millcell/calibration.hpp"
 #include "millcell/error.hpp"
+#include "millcell/krl_format.hpp"
 #include "millcell/rotation.hpp"
 
 namespace millcell::calibration {
@@ -15,11 +15,7 @@ namespace millcell::calibration {
 namespace {
 
 // The value as it reads back from the readings file (format_readings writes these decimals).
-double as_written(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return std::strtod(buf, nullptr);
-}
+double as_written(double v, int decimals) { return std::strtod(format_fixed(v, decimals).c_str(), nullptr); }
 
 // In-plane unit axes (b1 closest to the reference direction, b2 = n x b1).
 void plane_axes(const Plane& plane, Eigen::Vector3d& b1, Eigen::Vector3d& b2) {
@@ -201,9 +197,8 @@ ProtocolPlan plan_protocol(const Workcell& nominal, const Setup& setup, const Pr
           }
           if (shrink > 0) {
             ++plan.moved;
-            char buf[64];
-            std::snprintf(buf, sizeof buf, "%.1f", 0.1 * shrink * offset.norm());
-            plan.notes.push_back(where + ": unreachable where the grid puts it, moved " + buf + " mm toward the centre");
+            plan.notes.push_back(where + ": unreachable where the grid puts it, moved " +
+                                 format_fixed(0.1 * shrink * offset.norm(), 1) + " mm toward the centre");
           }
           pt.config = static_cast<int>(c);
           pt.plane = static_cast<int>(k);

@@ -15,16 +15,11 @@
 
 #include "millcell/atomic_file.hpp"
 #include "millcell/error.hpp"
+#include "millcell/krl_format.hpp"
 #include "millcell/post.hpp"
 
 namespace millcell {
 namespace {
-
-std::string fmt(double v, int decimals) {
-  char buffer[kFixedChars];
-  char* end = format_fixed(buffer, v, decimals);
-  return std::string(buffer, end);
-}
 
 bool finite3(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
@@ -59,13 +54,13 @@ std::string PostFailure::message(const Workcell& wc) const {
   std::string why = to_string(result.status);
   if (result.joint >= 0 && result.joint < kNumJoints) why += " at " + wc.link(result.joint).axis;
   if (cause.what != Unreachable::kNone) why = cause.text(wc);  // no posture reaches it: the plain cause
-  std::string text = "target not realisable (" + why + "): tip (" + fmt(p_BT.x(), 4) + ", " + fmt(p_BT.y(), 4) + ", " +
-                     fmt(p_BT.z(), 4) + ") mm, axis (" + fmt(z_BT.x(), 7) + ", " + fmt(z_BT.y(), 7) + ", " +
-                     fmt(z_BT.z(), 7) + ") in {B}";
+  std::string text = "target not realisable (" + why + "): tip (" + format_fixed(p_BT.x(), 4) + ", " + format_fixed(p_BT.y(), 4) + ", " +
+                     format_fixed(p_BT.z(), 4) + ") mm, axis (" + format_fixed(z_BT.x(), 7) + ", " + format_fixed(z_BT.y(), 7) + ", " +
+                     format_fixed(z_BT.z(), 7) + ") in {B}";
   // A cause found before any tracking (a tip below the table) has no tracker errors to show.
   if (result.iterations == 0) return text;
-  return text + "; position error " + fmt(result.position_error, 4) + " mm, axis error " +
-         fmt(deg_from_rad(result.axis_error), 4) + " deg after " + std::to_string(result.iterations) + " iterations";
+  return text + "; position error " + format_fixed(result.position_error, 4) + " mm, axis error " +
+         format_fixed(deg_from_rad(result.axis_error), 4) + " deg after " + std::to_string(result.iterations) + " iterations";
 }
 
 KrlPost::KrlPost(std::shared_ptr<const Workcell> wc, PostOptions options)
@@ -312,7 +307,7 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
     std::string what = to_string(c.fault);
     if (c.joint >= 0) what += " at " + wc_->link(c.joint).axis;
     failure_.interpolation = "the controller's interpolation of the LIN to this point fails (" + what + " at s = " +
-                             fmt(c.s, 3) + " of the motion) and inserted tracked points do not mend it";
+                             format_fixed(c.s, 3) + " of the motion) and inserted tracked points do not mend it";
     if (recorder_) recorder_->failure(cl_line, failure_.interpolation);
     return false;
   };
@@ -503,8 +498,8 @@ bool KrlPost::collides(long cl_line, const Target& target, const TrackResult& r)
   failure_.p_BT = target.p_BT;
   failure_.z_BT = target.z_BT;
   failure_.collision = "collision: " + names + " (deepest: " + worst.name + " in the " + to_string(clearance_.obstacle) +
-                       " by " + fmt(-clearance_.distance, 1) + " mm) with the tool tip at (" + fmt(target.p_BT.x(), 3) +
-                       ", " + fmt(target.p_BT.y(), 3) + ", " + fmt(target.p_BT.z(), 3) + ") mm in {B}";
+                       " by " + format_fixed(-clearance_.distance, 1) + " mm) with the tool tip at (" + format_fixed(target.p_BT.x(), 3) +
+                       ", " + format_fixed(target.p_BT.y(), 3) + ", " + format_fixed(target.p_BT.z(), 3) + ") mm in {B}";
   if (recorder_) recorder_->failure(cl_line, failure_.collision);
   return true;
 }
