@@ -34,6 +34,11 @@ target_link_libraries(millcell_krl_tests PRIVATE millcell::millcell GTest::gtest
 target_compile_definitions(millcell_krl_tests PRIVATE MILLCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(millcell_krl_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Ownership of the models (compile-time checks: a temporary workcell cannot be kept by reference).
+add_executable(millcell_ownership_tests native/test_ownership.cpp)
+target_link_libraries(millcell_ownership_tests PRIVATE millcell::calibration GTest::gtest_main millcell_warnings)
+gtest_discover_tests(millcell_ownership_tests)
+
 # The output layer: atomic files, all-or-nothing output sets, fault injection.
 add_executable(millcell_output_tests native/test_output_set.cpp)
 target_link_libraries(millcell_output_tests PRIVATE millcell::millcell GTest::gtest_main millcell_warnings)

@@ -85,6 +85,7 @@ double capsule_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
 class CollisionChecker {
  public:
   CollisionChecker(const Workcell& wc, CollisionModel model);
+  CollisionChecker(const Workcell&& wc, CollisionModel model) = delete;  ///< it keeps a reference to wc
 
   /// The smallest clearance of posture q (DH units) over every capsule and obstacle; `colliding` (if
   /// given) receives the indices of every capsule with a negative distance.
