@@ -205,10 +205,15 @@ add_executable(krl_replay e2e/krl_replay.cpp)
 target_link_libraries(krl_replay PRIVATE millcell::millcell ${orocos_kdl_LIBRARIES} millcell_warnings)
 target_include_directories(krl_replay PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
-# Style: every C++ file not listed in scripts/format-pending is formatted as .clang-format says (skips
-# when clang-format is missing, fails then under CI). clang-tidy runs in scripts/test (scripts/lint --tidy).
+# Style: every C++ file not listed in scripts/format-pending is formatted as .clang-format says; clang-tidy
+# (.clang-tidy) finds nothing in the translation units outside tests and benchmarks. Both skip when the
+# tool is missing and fail then under CI. clang-tidy is not run again in a sanitizer build (the same code).
 add_test(NAME lint/clang-format COMMAND ${PROJECT_SOURCE_DIR}/scripts/lint --format)
 set_tests_properties(lint/clang-format PROPERTIES SKIP_RETURN_CODE 77)
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  add_test(NAME lint/clang-tidy COMMAND ${PROJECT_SOURCE_DIR}/scripts/lint --tidy --build ${PROJECT_BINARY_DIR})
+  set_tests_properties(lint/clang-tidy PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 # No C++ function or Tcl proc over 80 lines outside tests/ (Universal Ctags; skips without it, fails then under CI).
 add_test(NAME lint/function-length COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-function-length)
 set_tests_properties(lint/function-length PROPERTIES SKIP_RETURN_CODE 77)
