@@ -112,12 +112,12 @@ void PathTracker::task_error(const Target& target, Twist& dt, double& e_p, doubl
   }
 }
 
-void PathTracker::criteria(JointVector& h) {
+void PathTracker::criteria(JointVector& h, double pull) {
   h.setZero();
   // p_lim: posture near q_ref, and the limit barrier.
   for (int j = 0; j < kNumJoints; ++j) {
     const double d = q_[j] - q_ref_[j];
-    h[j] = -opt_.H_lim[j] * (wrap_[j] ? std::remainder(d, 2.0 * kPi) : d);
+    h[j] = -pull * opt_.H_lim[j] * (wrap_[j] ? std::remainder(d, 2.0 * kPi) : d);
     const double zone = zone_[j];
     if (zone > 0.0) {
       const double d_lo = q_[j] - wc_.lower()[j];
@@ -191,13 +191,9 @@ int PathTracker::limited_step(const Twist& dt_h, bool first, Step& s) {
   return hit;
 }
 
-bool PathTracker::solve(const Target& target, bool apply_h, bool feed_forward) {
+bool PathTracker::solve(const Target& target, double pull, bool feed_forward) {
   JointVector h;
-  if (apply_h) {
-    criteria(h);
-  } else {
-    h.setZero();
-  }
+  criteria(h, pull);
   const JointVector q_start = q_;
   branch_flip_ = false;
   Step s;
@@ -292,14 +288,17 @@ void PathTracker::classify_failure(int hit) {
 
 bool PathTracker::attempt(const Target& goal, const Move& move, int parts) {
   result_.substeps = parts;
+  // h_lim's pull per (sub-)target: one per posture_step of path (at least one per target).
+  const double step = (goal.p_BT - move.p0).norm() / parts;
+  const double pull = opt_.posture_step > 0.0 ? std::max(1.0, step / opt_.posture_step) : 1.0;
   bool good = true;
   for (int k = 1; k <= parts && good; ++k) {
     if (k == parts) {
-      good = solve(goal, true, parts == 1);
+      good = solve(goal, pull, parts == 1);
     } else {
       const double t = static_cast<double>(k) / parts;
       const Target sub{move.p0 + t * (goal.p_BT - move.p0), Eigen::AngleAxisd(t * move.angle, move.axis) * move.z0};
-      good = solve(sub, true, false);
+      good = solve(sub, pull, false);
     }
   }
   return good;

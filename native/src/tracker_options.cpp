@@ -54,6 +54,7 @@ constexpr std::pair<const char*, double TrackerOptions::*> kNumberKeys[] = {
     {"cond_gain", &TrackerOptions::cond_gain},
     {"limit_zone", &TrackerOptions::limit_zone},
     {"limit_gain", &TrackerOptions::limit_gain},
+    {"posture_step", &TrackerOptions::posture_step},
     {"max_linear_step", &TrackerOptions::max_linear_step},
     {"max_angular_step", &TrackerOptions::max_angular_step},
     {"max_joint_step", &TrackerOptions::max_joint_step},
@@ -104,8 +105,10 @@ std::optional<OptionError> validate(const TrackerOptions& o, const Workcell* wc)
   }
   if (!(o.limit_zone >= 0.0 && o.limit_zone < 0.5)) return E{{"limit_zone", "must be in [0, 0.5)"}};
   if (!(o.cond_threshold >= 0.0 && o.cond_threshold <= 1.0)) return E{{"cond_threshold", "must be in [0, 1]"}};
-  const std::pair<const char*, double> non_negative[] = {
-      {"limit_gain", o.limit_gain}, {"cond_gain", o.cond_gain}, {"singular_threshold", o.singular_threshold}};
+  const std::pair<const char*, double> non_negative[] = {{"limit_gain", o.limit_gain},
+                                                         {"cond_gain", o.cond_gain},
+                                                         {"posture_step", o.posture_step},
+                                                         {"singular_threshold", o.singular_threshold}};
   for (const auto& [key, v] : non_negative) {
     if (!(v >= 0.0) || !std::isfinite(v)) return E{{key, "must be finite and >= 0"}};
   }

@@ -274,7 +274,8 @@ void check_laps(const TrackerOptions& options, int settle) {
       for (int j = kA1; j <= kA6; ++j) worst_deg = std::max(worst_deg, deg_from_rad(std::abs(d[j])));
     }
     // The README's table of lap-to-lap drift ("Repeatable laps") is this line of each lap.
-    std::printf("H_lim %.2f lap %d: %.3f deg, %.2f mm from the lap before, lowest w %.3f\n", options.H_lim[kA1], l + 1,
+    std::printf("H_lim %.2f posture_step %.0f lap %d: %.3f deg, %.2f mm from the lap before, lowest w %.3f\n",
+                options.H_lim[kA1], options.posture_step, l + 1,
                 worst_deg, worst_mm, w_min[l]);
     if (l <= settle) continue;
     EXPECT_LT(worst_deg, 0.5) << "lap " << l + 1;
@@ -290,3 +291,11 @@ TEST(Repeatability, OneWayLapsRepeatAfterOneLap) {
 }
 
 TEST(Repeatability, OneWayLapsRepeatWithTheDefaults) { check_laps(TrackerOptions{}, 3); }
+
+// With the pull per path length (posture_step 4 mm: the wall lap's 10 mm steps pull 2.5 times), the laps
+// settle in one lap at the default H_lim.
+TEST(Repeatability, OneWayLapsRepeatAfterOneLapWithPullPerPathLength) {
+  TrackerOptions o;
+  o.posture_step = 4.0;
+  check_laps(o, 1);
+}

@@ -509,6 +509,9 @@ TEST(TrackerOptions, ConstructorChecksOptions) {
   o = TrackerOptions{};
   o.H_cond[kA1] = NAN;
   EXPECT_EQ(message(o), "tracker option H_cond.A1: must be finite and >= 0");
+  o = TrackerOptions{};
+  o.posture_step = -1.0;
+  EXPECT_EQ(message(o), "tracker option posture_step: must be finite and >= 0");
   EXPECT_EQ(message(TrackerOptions{}), "no error");
 }
 
@@ -527,6 +530,7 @@ TEST(TrackerOptions, ExampleFileHoldsTheDefaults) {
   EXPECT_EQ(f.cond_gain, d.cond_gain);
   EXPECT_EQ(f.limit_zone, d.limit_zone);
   EXPECT_EQ(f.limit_gain, d.limit_gain);
+  EXPECT_EQ(f.posture_step, d.posture_step);
   EXPECT_EQ(f.max_iterations, d.max_iterations);
   EXPECT_EQ(f.max_linear_step, d.max_linear_step);
   EXPECT_EQ(f.max_angular_step, d.max_angular_step);

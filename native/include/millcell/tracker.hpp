@@ -99,7 +99,7 @@ struct TrackerOptions {
   /// characteristic length (S_q above). The spin's small weight makes rotation about the tool axis cheap,
   /// so the arm turns about it freely and the virtual spin follows.
   JointVector joint_weights = (JointVector() << 1, 1, 1, 1, 1, 1, 1, 1, 0.1).finished();
-  /// H_lim of eq. 13 per joint [1 per target]; 0 for the spin (it has no limits).
+  /// H_lim of eq. 13 per joint [1 per target of at most posture_step]; 0 for the spin (it has no limits).
   JointVector H_lim = (JointVector() << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0).finished();
   /// H_cond of eq. 13 per joint; 0 for the spin (the arm's conditioning does not depend on it).
   JointVector H_cond = (JointVector() << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0).finished();
@@ -117,6 +117,11 @@ struct TrackerOptions {
   double limit_gain = 1.0;
   /// Newton iterations per (sub-)target before giving up.
   int max_iterations = 30;
+  /// Path length per application of h_lim [mm]: a (sub-)target farther than this from the last gets
+  /// H_lim x (distance / posture_step), so the posture's pull per mm of path does not depend on how densely
+  /// NX wrote the points (one-way laps settle in one lap; README "Repeatable laps"); 0 (the default) = once
+  /// per target, as in the paper.
+  double posture_step = 0.0;
   /// Largest move of one (sub-)target [mm]; larger jumps (rapids, retracts) are split.
   double max_linear_step = 20.0;
   /// Largest tool-axis turn of one (sub-)target [rad].
@@ -196,7 +201,7 @@ class PathTracker {
   };
 
   // One (sub-)target from the current state; fills result_ (except max_joint_step / substeps).
-  bool solve(const Target& target, bool apply_h, bool feed_forward);
+  bool solve(const Target& target, double pull, bool feed_forward);
   // The move in `parts` sub-targets; false at the first that fails.
   bool attempt(const Target& goal, const Move& move, int parts);
   // J_h at the current posture.
@@ -208,7 +213,7 @@ class PathTracker {
   bool accept();
   // Why a solve did not converge.
   void classify_failure(int hit);
-  void criteria(JointVector& h);
+  void criteria(JointVector& h, double pull);
   void update_state();  // FK + Jacobian + w at q_
   Saved save() const;
   void restore(const Saved& s);
