@@ -46,12 +46,18 @@ install(DIRECTORY ${MILLCELL_MOM_PKG_DIR}/ DESTINATION ${CMAKE_INSTALL_LIBDIR}/t
 # (build/bin/millcell-post: package from build/lib, post and examples from the source tree) and for the
 # installed layout (lib/tcltk, share/millcell/{postprocessor,definition_files,examples}).
 # On Windows the script is millcell-post.tcl, started by millcell-post.bat with a Tcl 8.6 tclsh.
-set(post_script millcell-post)
-if(WIN32)
-  set(post_script millcell-post.tcl)
-  configure_file(millcell-post.bat ${PROJECT_BINARY_DIR}/bin/millcell-post.bat COPYONLY)
-  install(PROGRAMS millcell-post.bat DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+# millcell_command_script(NAME VAR): VAR = the script's file name (NAME; NAME.tcl on Windows, where
+# NAME.bat, built and installed here, starts it with a Tcl 8.6 tclsh).
+function(millcell_command_script name var)
+  if(WIN32)
+    configure_file(${name}.bat ${PROJECT_BINARY_DIR}/bin/${name}.bat COPYONLY)
+    install(PROGRAMS ${name}.bat DESTINATION ${CMAKE_INSTALL_BINDIR})
+    set(${var} ${name}.tcl PARENT_SCOPE)
+  else()
+    set(${var} ${name} PARENT_SCOPE)
+  endif()
+endfunction()
+millcell_command_script(millcell-post post_script)
 set(MILLCELL_POST_FLAVOUR "build tree")
 set(MILLCELL_POST_LIBDIR ${PROJECT_BINARY_DIR}/lib)
 set(MILLCELL_POST_DATADIR ${PROJECT_SOURCE_DIR})
@@ -65,12 +71,7 @@ install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/millcell-post.installed DESTINATION
         RENAME ${post_script})
 # millcell-place: millcell-post's front end in place mode (it sources the script beside it); on Windows
 # millcell-place.tcl, started by millcell-place.bat like millcell-post's.
-set(place_script millcell-place)
-if(WIN32)
-  set(place_script millcell-place.tcl)
-  configure_file(millcell-place.bat ${PROJECT_BINARY_DIR}/bin/millcell-place.bat COPYONLY)
-  install(PROGRAMS millcell-place.bat DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+millcell_command_script(millcell-place place_script)
 set(MILLCELL_POST_SCRIPT ${post_script})
 configure_file(millcell-place.in ${PROJECT_BINARY_DIR}/bin/${place_script} @ONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
