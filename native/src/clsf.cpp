@@ -181,7 +181,7 @@ ClsfReader::ClsfReader(const std::string& path, ClsfOptions options) : path_(pat
     throw InputError(path + ": NURBS tolerance " + short_number(options_.nurbs_tolerance) +
                      " mm: outside 1e-06 .. 100 mm");
   }
-  buffer_.resize(kBufferSize);
+  buffer_.reset(new char[kBufferSize]);
   scratch_.args.reserve(16);
 }
 
@@ -202,7 +202,7 @@ bool ClsfReader::read_physical_line(std::string& out) {
         ++line_;
         return true;
       }
-      end_ = std::fread(buffer_.data(), 1, buffer_.size(), file_);
+      end_ = std::fread(buffer_.get(), 1, kBufferSize, file_);
       begin_ = 0;
       if (end_ == 0) {
         if (std::ferror(file_)) throw InputError(path_ + ": read error: " + std::strerror(errno));
@@ -210,7 +210,7 @@ bool ClsfReader::read_physical_line(std::string& out) {
         continue;
       }
     }
-    const char* start = buffer_.data() + begin_;
+    const char* start = buffer_.get() + begin_;
     const void* nl = std::memchr(start, '\n', end_ - begin_);
     const std::size_t n =
         nl != nullptr ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : end_ - begin_;

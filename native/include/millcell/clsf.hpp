@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -161,7 +162,7 @@ class ClsfReader {
   std::string path_;
   ClsfOptions options_;
   std::FILE* file_ = nullptr;
-  std::vector<char> buffer_;
+  std::unique_ptr<char[]> buffer_;  // kBufferSize bytes, not initialised (a small file touches a few pages)
   std::size_t begin_ = 0, end_ = 0;
   bool eof_ = false;
   long line_ = 0;               // physical lines read
