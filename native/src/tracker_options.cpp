@@ -46,25 +46,21 @@ class OptionReader {
   detail::TomlReader toml_;
 };
 
-// The [tracker] keys that hold one number, and those that hold one number per joint.
+// The [tracker] keys that hold one number, and those that hold one number per joint: each key is the
+// member's name.
+#define MILLCELL_TRACKER_KEY(member) \
+  { #member, &TrackerOptions::member }
 constexpr std::pair<const char*, double TrackerOptions::*> kNumberKeys[] = {
-    {"position_tolerance", &TrackerOptions::position_tolerance},
-    {"axis_tolerance", &TrackerOptions::axis_tolerance},
-    {"cond_threshold", &TrackerOptions::cond_threshold},
-    {"cond_gain", &TrackerOptions::cond_gain},
-    {"limit_zone", &TrackerOptions::limit_zone},
-    {"limit_gain", &TrackerOptions::limit_gain},
-    {"posture_step", &TrackerOptions::posture_step},
-    {"max_linear_step", &TrackerOptions::max_linear_step},
-    {"max_angular_step", &TrackerOptions::max_angular_step},
-    {"max_joint_step", &TrackerOptions::max_joint_step},
-    {"singular_epsilon", &TrackerOptions::singular_epsilon},
-    {"lambda_max", &TrackerOptions::lambda_max},
-    {"singular_threshold", &TrackerOptions::singular_threshold}};
+    MILLCELL_TRACKER_KEY(position_tolerance), MILLCELL_TRACKER_KEY(axis_tolerance),
+    MILLCELL_TRACKER_KEY(cond_threshold),     MILLCELL_TRACKER_KEY(cond_gain),
+    MILLCELL_TRACKER_KEY(limit_zone),         MILLCELL_TRACKER_KEY(limit_gain),
+    MILLCELL_TRACKER_KEY(posture_step),       MILLCELL_TRACKER_KEY(max_linear_step),
+    MILLCELL_TRACKER_KEY(max_angular_step),   MILLCELL_TRACKER_KEY(max_joint_step),
+    MILLCELL_TRACKER_KEY(singular_epsilon),   MILLCELL_TRACKER_KEY(lambda_max),
+    MILLCELL_TRACKER_KEY(singular_threshold)};
 constexpr std::pair<const char*, JointVector TrackerOptions::*> kPerJointKeys[] = {
-    {"joint_weights", &TrackerOptions::joint_weights},
-    {"H_lim", &TrackerOptions::H_lim},
-    {"H_cond", &TrackerOptions::H_cond}};
+    MILLCELL_TRACKER_KEY(joint_weights), MILLCELL_TRACKER_KEY(H_lim), MILLCELL_TRACKER_KEY(H_cond)};
+#undef MILLCELL_TRACKER_KEY
 
 template <class Member, std::size_t N>
 Member find_key(const std::pair<const char*, Member> (&keys)[N], const std::string& key) {
