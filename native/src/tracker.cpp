@@ -289,8 +289,7 @@ void PathTracker::classify_failure(int hit) {
 bool PathTracker::attempt(const Target& goal, const Move& move, int parts) {
   result_.substeps = parts;
   // h_lim's pull per (sub-)target: one per posture_step of path (at least one per target).
-  const double step = (goal.p_BT - move.p0).norm() / parts;
-  const double pull = opt_.posture_step > 0.0 ? std::max(1.0, step / opt_.posture_step) : 1.0;
+  const double pull = opt_.posture_step > 0.0 ? std::max(1.0, move.dist / parts / opt_.posture_step) : 1.0;
   bool good = true;
   for (int k = 1; k <= parts && good; ++k) {
     if (k == parts) {
@@ -328,7 +327,8 @@ const TrackResult& PathTracker::track(const Target& target) {
   Move move;
   move.p0 = X0.translation();
   move.z0 = X0.linear().col(2);
-  const double dist = (goal.p_BT - move.p0).norm();
+  move.dist = (goal.p_BT - move.p0).norm();
+  const double dist = move.dist;
   // A neighbouring target moves less than max_linear_step and turns less than max_angular_step: one
   // step, and no need for the angle.
   move.c0 = move.z0.dot(goal.z_BT);

@@ -194,7 +194,8 @@ class PathTracker {
   struct Move {
     Eigen::Vector3d p0;
     Eigen::Vector3d z0;
-    double c0 = 1.0;  // cos of the turn
+    double dist = 0.0;  // length of the move [mm]
+    double c0 = 1.0;    // cos of the turn
     double angle = 0.0;
     Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
     void turn(const Pose& X0, const Eigen::Vector3d& z_goal);
