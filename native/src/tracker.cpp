@@ -117,7 +117,8 @@ void PathTracker::criteria(JointVector& h, double pull) {
   // p_lim: posture near q_ref, and the limit barrier.
   for (int j = 0; j < kNumJoints; ++j) {
     const double d = q_[j] - q_ref_[j];
-    h[j] = -pull * opt_.H_lim[j] * (wrap_[j] ? std::remainder(d, 2.0 * kPi) : d);
+    const double gain = j <= kTrack ? pull * opt_.H_lim[j] : opt_.H_lim[j];  // table, track: per path length
+    h[j] = -gain * (wrap_[j] ? std::remainder(d, 2.0 * kPi) : d);
     const double zone = zone_[j];
     if (zone > 0.0) {
       const double d_lo = q_[j] - wc_.lower()[j];
@@ -288,7 +289,7 @@ void PathTracker::classify_failure(int hit) {
 
 bool PathTracker::attempt(const Target& goal, const Move& move, int parts) {
   result_.substeps = parts;
-  // h_lim's pull per (sub-)target: one per posture_step of path (at least one per target).
+  // The table's and track's h_lim pull per (sub-)target: one per posture_step of path (at least one).
   const double pull = opt_.posture_step > 0.0 ? std::max(1.0, move.dist / parts / opt_.posture_step) : 1.0;
   bool good = true;
   for (int k = 1; k <= parts && good; ++k) {

@@ -220,16 +220,20 @@ const Workcell& endless_cell() {
 }
 
 // One lap round the block's four walls at height z, counter-clockwise seen from above, the tool axis
-// horizontal along each wall's outward normal, turning round each corner on a 10 mm arc.
-std::vector<Target> wall_lap(double z) {
+// horizontal along each wall's outward normal, a point every `spacing` mm along the 1 m walls, turning
+// round each corner on a 10 mm arc (18 points).
+std::vector<Target> wall_lap(double z, double spacing = 10.0) {
   std::vector<Target> lap;
   const double h = 500.0;
   const double r = 10.0;
+  const int points = static_cast<int>(std::lround(2.0 * h / spacing));
   for (int k = 0; k < 4; ++k) {
     const double a = k * kPi / 2.0;  // wall k's outward normal at angle a
     const Eigen::Vector3d n(std::cos(a), std::sin(a), 0.0);
     const Eigen::Vector3d t(-std::sin(a), std::cos(a), 0.0);  // along the wall, counter-clockwise
-    for (int i = 0; i < 100; ++i) lap.push_back(Target{(h + r) * n + (-h + 10.0 * i) * t + Eigen::Vector3d(0, 0, z), n});
+    for (int i = 0; i < points; ++i) {
+      lap.push_back(Target{(h + r) * n + (-h + spacing * i) * t + Eigen::Vector3d(0, 0, z), n});
+    }
     const Eigen::Vector3d corner = h * n + h * t + Eigen::Vector3d(0, 0, z);
     for (int i = 0; i < 18; ++i) {
       const double b = a + (kPi / 2.0) * i / 18.0;
@@ -243,11 +247,10 @@ std::vector<Target> wall_lap(double z) {
 }  // namespace
 
 // Six identical one-way laps on an endless table: after `settle` laps every lap repeats the joints
-// (table modulo one turn) and keeps the lowest inverse condition number. With the default H_lim (0.01)
-// the posture settles in three laps, with 0.05 on every joint in one (README, "Repeatable laps").
-void check_laps(const TrackerOptions& options, int settle) {
+// (table modulo one turn) and keeps the lowest inverse condition number (README, "Repeatable laps").
+void check_laps(const TrackerOptions& options, int settle, double z = 250.0, double spacing = 10.0) {
   const Workcell& wc = endless_cell();
-  const std::vector<Target> lap = wall_lap(250.0);
+  const std::vector<Target> lap = wall_lap(z, spacing);
   PathTracker tracker(wc, options);
   StartSearch search(wc, tracker.options());
   const StartResult s = search.find(lap.front(), wc.home());
@@ -274,9 +277,9 @@ void check_laps(const TrackerOptions& options, int settle) {
       for (int j = kA1; j <= kA6; ++j) worst_deg = std::max(worst_deg, deg_from_rad(std::abs(d[j])));
     }
     // The README's table of lap-to-lap drift ("Repeatable laps") is this line of each lap.
-    std::printf("H_lim %.2f posture_step %.0f lap %d: %.3f deg, %.2f mm from the lap before, lowest w %.3f\n",
-                options.H_lim[kA1], options.posture_step, l + 1,
-                worst_deg, worst_mm, w_min[l]);
+    std::printf("H_lim %.2f posture_step %.0f z %.0f spacing %.0f lap %d: %.3f deg, %.2f mm from the lap before, "
+                "lowest w %.3f\n",
+                options.H_lim[kA1], options.posture_step, z, spacing, l + 1, worst_deg, worst_mm, w_min[l]);
     if (l <= settle) continue;
     EXPECT_LT(worst_deg, 0.5) << "lap " << l + 1;
     EXPECT_LT(worst_mm, 0.5) << "lap " << l + 1;
@@ -284,18 +287,21 @@ void check_laps(const TrackerOptions& options, int settle) {
   }
 }
 
-TEST(Repeatability, OneWayLapsRepeatAfterOneLap) {
-  TrackerOptions o;
-  o.H_lim *= 5.0;
-  check_laps(o, 1);
+// The test: at the defaults (the table's and track's pull per 5 mm of path), the laps settle in
+// the first lap, at every point spacing and height.
+TEST(Repeatability, OneWayLapsRepeatAfterOneLap) { check_laps(TrackerOptions{}, 1); }
+
+TEST(Repeatability, OneWayLapsRepeatAfterOneLapAtAnySpacing) {
+  for (const double spacing : {5.0, 20.0}) check_laps(TrackerOptions{}, 1, 250.0, spacing);
+  for (const double z : {100.0, 400.0}) check_laps(TrackerOptions{}, 1, z, 10.0);
 }
 
-TEST(Repeatability, OneWayLapsRepeatWithTheDefaults) { check_laps(TrackerOptions{}, 3); }
-
-// With the pull per path length (posture_step 4 mm: the wall lap's 10 mm steps pull 2.5 times), the laps
-// settle in one lap at the default H_lim.
-TEST(Repeatability, OneWayLapsRepeatAfterOneLapWithPullPerPathLength) {
+// The paper's pull once per target (posture_step 0): the same 10 mm laps need three laps to settle (the
+// drift's cause: fewer points per lap, less pull), a stronger H_lim settles them in one.
+TEST(Repeatability, OneWayLapsWithThePullPerTarget) {
   TrackerOptions o;
-  o.posture_step = 4.0;
+  o.posture_step = 0.0;
+  check_laps(o, 3);
+  o.H_lim *= 5.0;
   check_laps(o, 1);
 }

@@ -22,7 +22,9 @@
 // The criteria (eq. 13, secondary task h in the null space, applied once per target at its first
 // iteration, then pure Newton corrections until the tolerances are met, so the loop terminates):
 //   h_lim  = -H_lim (q - q_ref)  (for an endless table: q - q_ref taken modulo one turn, in (-pi, pi],
-//            so that one-way laps are not pulled back turn by turn) + limit barrier: within `limit_zone` of a limit, a push away from it
+//            so that one-way laps are not pulled back turn by turn; for the table and the track, H_lim
+//            per posture_step of path, so that their drift does not depend on the point spacing)
+//            + limit barrier: within `limit_zone` of a limit, a push away from it
 //            growing quadratically to limit_gain * zone at the limit ("nearing one raises the avoidance");
 //   h_cond = switched on while the arm's inverse condition number w < cond_threshold:
 //            kPosture:  -H_cond kappa (q - q_c), kappa = (w_th - w) / w_th, q_c the last posture with
@@ -117,11 +119,13 @@ struct TrackerOptions {
   double limit_gain = 1.0;
   /// Newton iterations per (sub-)target before giving up.
   int max_iterations = 30;
-  /// Path length per application of h_lim [mm]: a (sub-)target farther than this from the last gets
-  /// H_lim x (distance / posture_step), so the posture's pull per mm of path does not depend on how densely
-  /// NX wrote the points (one-way laps settle in one lap; README "Repeatable laps"); 0 (the default) = once
-  /// per target, as in the paper.
-  double posture_step = 0.0;
+  /// Path length per application of the table's and track's h_lim [mm]: a (sub-)target farther than this
+  /// from the last gets their H_lim x (distance / posture_step), so the pull of the self-motion per mm of
+  /// path does not depend on how densely NX wrote the points (one-way laps settle in one lap; README
+  /// "Repeatable laps"). 5 mm is NX's usual spacing on a finishing path (the bundled job's median 5.1 mm),
+  /// where the paper's once-per-target pull is kept; the arm's joints are pulled once per target.
+  /// 0 = once per target for all, as in the paper.
+  double posture_step = 5.0;
   /// Largest move of one (sub-)target [mm]; larger jumps (rapids, retracts) are split.
   double max_linear_step = 20.0;
   /// Largest tool-axis turn of one (sub-)target [rad].
