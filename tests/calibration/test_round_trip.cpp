@@ -46,7 +46,9 @@ struct TraceRow {
   JointVector q = JointVector::Zero();               // DH units
 };
 
-// The trace CSV: cl_line,event,x,y,z,i,j,k,theta_m,d_2,theta_1..theta_7,...
+// The trace CSV: cl_line,event,x,y,z,i,j,k,theta_m,d_2,theta_1..theta_7,... Rows of the CLSF's points only:
+// the points the interpolation check inserts (event "inserted") depend on each cell's joint paths, so the
+// two programs need not have the same ones.
 std::vector<TraceRow> read_trace(const std::string& path) {
   std::ifstream in(path);
   std::string line;
@@ -57,6 +59,7 @@ std::vector<TraceRow> read_trace(const std::string& path) {
     std::vector<std::string> f;
     std::istringstream cells(line);
     for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    if (f.at(1) == "inserted") continue;
     TraceRow r;
     r.cl_line = std::stoi(f.at(0));
     for (int k = 0; k < 3; ++k) {

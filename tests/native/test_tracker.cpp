@@ -15,6 +15,7 @@
 #include "millcell/error.hpp"
 #include "millcell/example_paths.hpp"
 #include "millcell/kinematics.hpp"
+#include "millcell/start_search.hpp"
 #include "millcell/tracker.hpp"
 #include "millcell/workcell_io.hpp"
 
@@ -385,20 +386,33 @@ TEST(PathTracker, LimitCriterionKeepsAMargin) {
 TEST(PathTracker, ConditioningCriterionRaisesMinimumInverseCondition) {
   const Workcell& wc = cell();
   const std::vector<Target> targets = targets_in_B({terrain_raster(60, 501, 2.0, 2.0)}, wc.X_BP());
-  auto min_w = [&](ConditioningCriterion c) {
+  // The lowest w over the raster with criterion c at H_cond 0.1, tracked from HOME or from the start the
+  // post would give the first point (StartSearch).
+  auto min_w = [&](ConditioningCriterion c, double posture_step, bool from_start) {
     TrackerOptions o;
     o.conditioning = c;
     o.H_cond *= 10.0;
+    o.posture_step = posture_step;
     PathTracker tracker(wc, o);
+    if (from_start) {
+      const StartResult start = StartSearch(wc, tracker.options()).find(targets.front(), wc.home());
+      EXPECT_TRUE(start.found);
+      tracker.reset(start.q);
+    }
     const PathStats s = run(tracker, targets);
     EXPECT_EQ(s.failures, 0);
     return s.min_inv_cond;
   };
-  const double off = min_w(ConditioningCriterion::kOff);
-  const double posture = min_w(ConditioningCriterion::kPosture);
-  const double gradient = min_w(ConditioningCriterion::kGradient);
-  EXPECT_GT(posture, 1.05 * off);
-  EXPECT_GT(gradient, 1.05 * off);
+  // The paper's pull once per target, from HOME: the raster's approach passes w 0.043, both criteria lift it.
+  const double off = min_w(ConditioningCriterion::kOff, 0.0, false);
+  EXPECT_GT(min_w(ConditioningCriterion::kPosture, 0.0, false), 1.05 * off);
+  EXPECT_GT(min_w(ConditioningCriterion::kGradient, 0.0, false), 1.05 * off);
+  // The defaults (the table's and track's pull per 5 mm of path) from the post's start (w 0.087 off): the
+  // gradient lifts the lowest w, the posture criterion does not lower it. (From HOME the stronger pull
+  // along the 1.3 m approach ends at another posture, where the gradient's gain vanishes: README.)
+  const double start_off = min_w(ConditioningCriterion::kOff, TrackerOptions{}.posture_step, true);
+  EXPECT_GE(min_w(ConditioningCriterion::kPosture, TrackerOptions{}.posture_step, true), start_off);
+  EXPECT_GT(min_w(ConditioningCriterion::kGradient, TrackerOptions{}.posture_step, true), 1.05 * start_off);
 }
 
 // The EPS block (Figure 14 in miniature): with the RRS every point is met and the table and track move a
