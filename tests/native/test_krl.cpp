@@ -547,6 +547,27 @@ TEST(KrlPost, WallsFirstJobPostsFromTheStartSearch) {
   post.discard();
 }
 
+// A job whose first point needs the table turned by more than 90 deg (issue 13): on the far side of the
+// table, the tool coming from below and facing away from the robot. The post starts it from the global
+// start posture (a PTP with E2 beyond 90 deg) and posts the whole line.
+TEST(KrlPost, FirstPointNeedingTheTableTurnedPosts) {
+  const auto wc = example_ptr();
+  const fs::path dir = scratch("table_turned");
+  PostOptions o;
+  o.krl.directory = dir.string();
+  KrlPost post(wc, o);
+  post.operation();
+  const Eigen::Vector3d axis = Eigen::Vector3d(-1.0, 0.0, -0.6).normalized();
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(post.move(1 + k, k == 0 ? "rapid_move" : "linear_move", Eigen::Vector3d(-510.0, 3.0 * k, 250.0), axis,
+                          k == 0, k == 0 ? 0.0 : 2000.0))
+        << k << ": " << post.failure().message(*wc);
+  }
+  EXPECT_EQ(post.summary().points, 200u);
+  EXPECT_GT(std::max(std::abs(post.summary().e2_min), std::abs(post.summary().e2_max)), 90.0);
+  post.discard();
+}
+
 namespace {
 
 // The bundled workcell file with `from` replaced by `to`, loaded from text (errors name "cell.toml").
