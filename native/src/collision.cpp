@@ -11,6 +11,7 @@
 
 #include "millcell/clsf.hpp"
 #include "millcell/error.hpp"
+#include "millcell/krl_format.hpp"
 #include "millcell/workcell_io.hpp"
 #include "toml_reader.hpp"
 #include "workcell_toml.hpp"
@@ -217,6 +218,46 @@ double capsule_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
 
 CollisionChecker::CollisionChecker(const Workcell& wc, CollisionModel model) : wc_(wc), model_(std::move(model)) {
   if (model_.scene.has_part_box) set_part_box(model_.scene.X_BP, model_.scene.box_min, model_.scene.box_max);
+  for (int j = 0; j < kNumJoints; ++j) lever_ += std::abs(wc_.link(j).a) + std::abs(wc_.link(j).d);
+  lever_ += std::max(std::abs(wc_.lower()[kTrack]), std::abs(wc_.upper()[kTrack]));
+  double reach = 0.0;
+  for (const Capsule& c : model_.capsules) reach = std::max({reach, c.a.norm() + c.radius, c.b.norm() + c.radius});
+  lever_ += reach;
+}
+
+std::string ptp_collision_text(const SweepClearance& c, const CollisionModel& model) {
+  const Capsule& worst = model.capsules.at(static_cast<std::size_t>(c.clearance.capsule));
+  return worst.name + " in the " + to_string(c.clearance.obstacle) + " by " + format_fixed(-c.clearance.distance, 1) +
+         " mm at s = " + format_fixed(c.s, 3) + " of the motion (a PTP moves every axis at once, linearly in axis space)";
+}
+
+SweepClearance CollisionChecker::check_ptp(const JointVector& from, const JointVector& to, std::vector<int>* colliding,
+                                           double min_step) {
+  const JointVector d = to - from;
+  // The fastest any point can move per unit of s: the revolute joints' turns at the lever, the track's move.
+  double speed = std::abs(d[kTrack]);
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (j != kTrack && wc_.link(j).joint == JointKind::kRevolute) speed += std::abs(d[j]) * lever_;
+  }
+  SweepClearance out;
+  out.clearance.distance = std::numeric_limits<double>::infinity();
+  if (colliding != nullptr) colliding->clear();
+  if (!(speed > 0.0)) return out;
+  min_step = std::max(min_step, 1e-3);
+  std::vector<int> scratch;
+  for (double s = min_step / speed; s < 1.0;) {
+    const Clearance c = check(from + s * d, &scratch);
+    ++out.samples;
+    if (c.distance < out.clearance.distance) {
+      out.clearance = c;
+      out.s = s;
+      if (colliding != nullptr && c.distance < 0.0) *colliding = scratch;
+    }
+    // In collision: on in small steps to the deepest posture of this stretch, then stop.
+    if (out.clearance.distance < 0.0 && c.distance >= 0.0) break;
+    s += std::max(c.distance, min_step) / speed;
+  }
+  return out;
 }
 
 void CollisionChecker::set_part_box(const Pose& X_BP, const Eigen::Vector3d& box_min, const Eigen::Vector3d& box_max) {

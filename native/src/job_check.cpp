@@ -22,6 +22,8 @@ std::string PointCause::key() const {
       return "posture " + std::to_string(static_cast<int>(cause.what)) + " " + std::to_string(cause.joint);
     case Kind::kPath: return "path " + std::to_string(static_cast<int>(status)) + " " + std::to_string(joint);
     case Kind::kCollision: return "collision " + capsule + " " + std::to_string(static_cast<int>(obstacle));
+    case Kind::kPtpCollision:
+      return std::string(to_home ? "ptp home " : "ptp ") + capsule + " " + std::to_string(static_cast<int>(obstacle));
   }
   return {};
 }
@@ -36,13 +38,16 @@ std::string PointCause::text(const Workcell& wc) const {
     }
     case Kind::kCollision:
       return "collision (" + capsule + " in the " + to_string(obstacle) + " by " + one_decimal(depth) + " mm)";
+    case Kind::kPtpCollision:
+      return std::string(to_home ? "collision on the PTP HOME after it (" : "collision on the PTP to it (") + capsule +
+             " in the " + to_string(obstacle) + " by " + one_decimal(depth) + " mm)";
   }
   return {};
 }
 
 double PointCause::amount() const {
   if (kind == Kind::kNoPosture) return cause.amount;
-  if (kind == Kind::kCollision) return depth;
+  if (kind == Kind::kCollision || kind == Kind::kPtpCollision) return depth;
   return 0.0;
 }
 
@@ -60,13 +65,29 @@ JobCheck::JobCheck(const Job& job)
   }
 }
 
-const TrackResult* JobCheck::point(const Target& target, bool fresh, bool& restarted, PointCause& why) {
+bool JobCheck::ptp_collides(const JointVector& from, const JointVector& to, bool to_home, PointCause& why) {
+  const SweepClearance c = collision_->check_ptp(from, to);
+  if (c.clearance.distance >= 0.0) return false;
+  why = PointCause{};
+  why.kind = PointCause::Kind::kPtpCollision;
+  why.capsule = collision_->model().capsules[static_cast<std::size_t>(c.clearance.capsule)].name;
+  why.obstacle = c.clearance.obstacle;
+  why.depth = -c.clearance.distance;
+  why.to_home = to_home;
+  return true;
+}
+
+const TrackResult* JobCheck::point(const Target& target, bool fresh, bool first, bool& restarted, PointCause& why) {
+  const JointVector before = tracker_.q();
   const FreshTrack t = track_fresh(tracker_, start_, target, fresh);
   restarted = t.restarted;
   if (t.result != nullptr) {
     if (!collision_) return t.result;
     const Clearance c = collision_->check(t.result->q, &colliding_);
-    if (colliding_.empty()) return t.result;
+    if (colliding_.empty()) {
+      const bool ptp = first || restarted;  // the post reaches this point by a PTP
+      return ptp && ptp_collides(before, t.result->q, false, why) ? nullptr : t.result;
+    }
     why = PointCause{};
     why.kind = PointCause::Kind::kCollision;
     why.capsule = collision_->model().capsules[static_cast<std::size_t>(c.capsule)].name;
@@ -130,6 +151,7 @@ CheckResult JobCheck::run(const Pose& X_BP, const CheckOptions& options) {
   const std::size_t n = job_.points.size();
   bool fresh = true;          // the first point, a skipped fresh one, or the one after an unmet point
   bool last_unmet = false;    // the point checked before was unmet
+  long last_met_line = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const JobPoint& p = job_.points[i];
     fresh = fresh || p.fresh;
@@ -138,8 +160,9 @@ CheckResult JobCheck::run(const Pose& X_BP, const CheckOptions& options) {
     ++out.points;
     bool restarted = false;
     PointCause why;
-    if (const TrackResult* r = point(target, fresh, restarted, why)) {
+    if (const TrackResult* r = point(target, fresh, out.met == 0, restarted, why)) {
       met(out, *r);
+      last_met_line = p.cl_line;
       out.starts += restarted ? 1 : 0;
       fresh = false;
       last_unmet = false;
@@ -156,6 +179,12 @@ CheckResult JobCheck::run(const Pose& X_BP, const CheckOptions& options) {
     last_unmet = true;
     fresh = true;
     if (options.stop_at_first) break;
+  }
+  // The program ends with a PTP HOME from the last point: if it collides, the last point is not met.
+  PointCause why;
+  if (collision_ && out.met > 0 && !last_unmet && ptp_collides(tracker_.q(), job_.wc->home(), true, why)) {
+    --out.met;
+    unmet(out, last_met_line, why);
   }
   return out;
 }

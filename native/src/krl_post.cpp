@@ -336,6 +336,10 @@ bool KrlPost::emit(long cl_line, std::string_view event, const Target& target, c
     record(cl_line, target, r, p_P);  // the report shows the colliding posture
     return false;
   }
+  if ((!has_point_ || ptp) && ptp_collides(cl_line, has_point_ ? last_q_ : wc_->home(), target, r)) {
+    record(cl_line, target, r, p_P);
+    return false;
+  }
   const JointVector axes = wc_->axes_from_joints(r.q);
   const std::size_t parts = program_.parts();
   if (!has_point_) {
@@ -504,6 +508,22 @@ bool KrlPost::collides(long cl_line, const Target& target, const TrackResult& r)
   return true;
 }
 
+// The PTP to a first or fresh point, from HOME or the last point.
+bool KrlPost::ptp_collides(long cl_line, const JointVector& from, const Target& target, const TrackResult& r) {
+  if (!collision_) return false;
+  const SweepClearance c = collision_->check_ptp(from, r.q, &colliding_);
+  if (c.clearance.distance >= 0.0) return false;
+  failure_.result = r;
+  failure_.p_BT = target.p_BT;
+  failure_.z_BT = target.z_BT;
+  failure_.collision = "collision on the PTP to this point: " + ptp_collision_text(c, collision_->model()) +
+                       "; the tool tip at (" + format_fixed(target.p_BT.x(), 3) + ", " + format_fixed(target.p_BT.y(), 3) +
+                       ", " + format_fixed(target.p_BT.z(), 3) + ") mm in {B}: approach it from a safe height (a retract "
+                       "before the rapid to it)";
+  if (recorder_) recorder_->failure(cl_line, failure_.collision);
+  return true;
+}
+
 void KrlPost::record(long cl_line, const Target& target, const TrackResult& r, const Eigen::Vector3d& p_P) {
   if (!recorder_) return;
   ReportPoint p;
@@ -589,6 +609,14 @@ KrlFiles KrlPost::commit() {
     throw;
   }
   check_operation_size();
+  if (has_point_ && collision_) {  // the program's last motion: PTP HOME
+    const SweepClearance c = collision_->check_ptp(last_q_, wc_->home(), &colliding_);
+    if (c.clearance.distance < 0.0) {
+      discard();
+      throw InputError("collision on the PTP HOME after the last point (CLSF line " + std::to_string(last_cl_line_) +
+                       "): " + ptp_collision_text(c, collision_->model()) + "; end the job with a retract");
+    }
+  }
   if (recorder_) {  // staged with the program: all of it or nothing
     const CycleTime estimate = cycle_time();
     const std::vector<std::string> flags = speed_warnings(estimate, *wc_, estimate.flags.size());

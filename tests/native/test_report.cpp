@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -12,6 +13,7 @@
 #include "millcell/error.hpp"
 #include "millcell/kinematics.hpp"
 #include "millcell/report.hpp"
+#include "millcell/start_search.hpp"
 #include "millcell/workcell_io.hpp"
 
 namespace millcell {
@@ -114,6 +116,55 @@ TEST(Collision, CheckerIsTheMinimumOverEveryCapsuleAndObstacle) {
   }
   EXPECT_GT(collisions, 0);
   EXPECT_LT(collisions, 60);
+}
+
+// A PTP's sweep (every axis at once, linearly in axis space) against dense sampling: 10,000 postures
+// along each of 40 motions between the collision-free start postures of random low targets over the table
+// (tip 10 to 40 mm above it, the tool axis 5 to 60 deg above the horizontal), where the arm comes close
+// to the table. Every motion that dense sampling finds more than 2 mm deep in a collision (the sweep's
+// smallest step) is found, and what the sweep reports is a real collision no deeper than the deepest.
+TEST(Collision, PtpSweepFindsWhatDenseSamplingFinds) {
+  const Workcell wc = load_workcell(kWorkcell);
+  CollisionChecker checker(wc, load_collision_model(kWorkcell, wc));
+  StartSearch search(wc, TrackerOptions{});
+  search.set_collision(&checker);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto low_start = [&] {
+    for (;;) {
+      const double az = 2.0 * kPi * u(rng), el = rad_from_deg(5.0 + 55.0 * u(rng));
+      const Target t{Eigen::Vector3d(900.0 * u(rng) - 450.0, 900.0 * u(rng) - 450.0, 10.0 + 30.0 * u(rng)),
+                     Eigen::Vector3d(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el), std::sin(el))};
+      const StartResult r = search.find(t, wc.home());
+      if (r.found && checker.check(r.q).distance > 0.0) return r.q;
+    }
+  };
+  int colliding = 0, free = 0;
+  long sweep_samples = 0;
+  for (int k = 0; k < 40; ++k) {
+    const JointVector q0 = low_start(), q1 = low_start();
+    double dense = std::numeric_limits<double>::infinity();
+    for (int i = 1; i < 10000; ++i) {
+      dense = std::min(dense, checker.check(q0 + (q1 - q0) * (static_cast<double>(i) / 10000.0)).distance);
+    }
+    const SweepClearance sweep = checker.check_ptp(q0, q1);
+    sweep_samples += sweep.samples;
+    if (dense < -2.0) {
+      EXPECT_LT(sweep.clearance.distance, 0.0) << "motion " << k << ": dense " << dense;
+    }
+    if (sweep.clearance.distance < 0.0) {
+      EXPECT_GE(sweep.clearance.distance, dense - 1.0) << "motion " << k;  // (dense sampling moves < 1 mm a step)
+      EXPECT_NEAR(checker.check(q0 + (q1 - q0) * sweep.s).distance, sweep.clearance.distance, 1e-9);
+      ++colliding;
+    } else {
+      EXPECT_GT(dense, -2.0) << "motion " << k;
+      ++free;
+    }
+  }
+  EXPECT_GT(colliding, 3);
+  EXPECT_GT(free, 3);
+  std::printf("PTP sweeps: %d colliding, %d free, %.0f postures checked per sweep (dense: 9,999)\n", colliding, free,
+              static_cast<double>(sweep_samples) / 40.0);
 }
 
 TEST(Collision, TheCollisionTableAndItsErrors) {

@@ -81,6 +81,16 @@ double capsule_disk_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 double capsule_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r,
                             const Eigen::Vector3d& box_min, const Eigen::Vector3d& box_max);
 
+/// The clearance along a PTP motion: the first colliding posture's, or the smallest one's.
+struct SweepClearance {
+  Clearance clearance;  ///< distance < 0: the motion collides there
+  double s = 0.0;       ///< where, as a fraction of the motion
+  int samples = 0;      ///< postures checked
+};
+
+/// "spindle holder in the table disk by 2.0 mm at s = 0.179 of the motion (a PTP moves every axis ...)".
+std::string ptp_collision_text(const SweepClearance& c, const CollisionModel& model);
+
 /// Checks postures against the model; owns its kinematics scratch (one per thread).
 class CollisionChecker {
  public:
@@ -90,6 +100,17 @@ class CollisionChecker {
   /// The smallest clearance of posture q (DH units) over every capsule and obstacle; `colliding` (if
   /// given) receives the indices of every capsule with a negative distance.
   Clearance check(const JointVector& q, std::vector<int>* colliding = nullptr);
+  /// The motion from `from` to `to` (DH units) as a KUKA PTP moves it: every axis at once, linearly in
+  /// axis space. Between the ends (each checked as a point of its own), conservative advancement: from
+  /// each checked posture the next is as far along as no point of the arm can move more than that
+  /// posture's clearance (at least `min_step` mm), every point's speed bounded by the joints' moves
+  /// times `lever()`. In the first colliding stretch it goes on in `min_step`s to its deepest posture,
+  /// which it returns (`colliding` gets its capsules), and stops.
+  SweepClearance check_ptp(const JointVector& from, const JointVector& to, std::vector<int>* colliding = nullptr,
+                           double min_step = 2.0);
+  /// A bound on any capsule point's distance from any joint axis [mm]: the chain's lengths, the track's
+  /// travel and the capsules' own extent.
+  double lever() const { return lever_; }
   /// The same for frames already computed (data.X_BF filled by forward_kinematics).
   Clearance check_frames(const KinematicsData& data, std::vector<int>* colliding = nullptr) const;
 
@@ -102,6 +123,7 @@ class CollisionChecker {
   const Workcell& wc_;
   CollisionModel model_;
   Pose X_PB_ = Pose::Identity();  // the part box frame's inverse
+  double lever_ = 0.0;
   KinematicsData data_;
 };
 

@@ -43,7 +43,9 @@ struct Job {
 
 /// Why one point is not met.
 struct PointCause {
-  enum class Kind { kNoPosture, kPath, kCollision };
+  /// kPtpCollision: the point is met, but the PTP to it (the first point's from HOME, a fresh start's
+  /// from the point before) collides, or the PTP HOME after it (the job's last point; to_home).
+  enum class Kind { kNoPosture, kPath, kCollision, kPtpCollision };
   Kind kind = Kind::kNoPosture;
   Cause cause;                               ///< kNoPosture: why no posture reaches it
   TrackStatus status = TrackStatus::kOk;     ///< kPath: how the path from the previous point fails
@@ -51,6 +53,7 @@ struct PointCause {
   std::string capsule;                       ///< kCollision: the deepest capsule and obstacle
   Obstacle obstacle = Obstacle::kNone;
   double depth = 0.0;                        ///< kCollision: its penetration [mm]
+  bool to_home = false;                      ///< kPtpCollision: on the PTP HOME after the point
 
   /// Two points with the same key belong to one range (the amounts may differ).
   std::string key() const;
@@ -100,8 +103,11 @@ class JobCheck {
   CheckResult run() { return run(job_.X_BP); }
 
  private:
-  // Tracks one point (fresh: may restart): its result, or nullptr and `why` when it is not met.
-  const TrackResult* point(const Target& target, bool fresh, bool& restarted, PointCause& why);
+  // Tracks one point (fresh: may restart; first: no point met yet, so the PTP from HOME leads to it): its
+  // result, or nullptr and `why` when it is not met.
+  const TrackResult* point(const Target& target, bool fresh, bool first, bool& restarted, PointCause& why);
+  // A collision of the PTP from `from` to `to` as the cause `why` (false: none).
+  bool ptp_collides(const JointVector& from, const JointVector& to, bool to_home, PointCause& why);
   void met(CheckResult& out, const TrackResult& r);
   static void unmet(CheckResult& out, long cl_line, const PointCause& why);
 
