@@ -228,7 +228,8 @@ CollisionChecker::CollisionChecker(const Workcell& wc, CollisionModel model) : w
 std::string ptp_collision_text(const SweepClearance& c, const CollisionModel& model) {
   const Capsule& worst = model.capsules.at(static_cast<std::size_t>(c.clearance.capsule));
   return worst.name + " in the " + to_string(c.clearance.obstacle) + " by " + format_fixed(-c.clearance.distance, 1) +
-         " mm at s = " + format_fixed(c.s, 3) + " of the motion (a PTP moves every axis at once, linearly in axis space)";
+         " mm at s = " + format_fixed(c.s, 3) +
+         " of the motion (a PTP moves every axis at once, linearly in axis space)";
 }
 
 SweepClearance CollisionChecker::check_ptp(const JointVector& from, const JointVector& to, std::vector<int>* colliding,

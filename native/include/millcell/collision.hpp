@@ -16,12 +16,12 @@ namespace millcell {
 
 /// One capsule: the segment from `a` to `b` (in the DH frame after link `link`, mm) and its radius.
 struct Capsule {
-  std::string name;        ///< what it is ("flange", "spindle", "upper arm (A2)")
-  int link = kA1;          ///< chain index of the link whose frame carries it (kA1 .. kSpin)
+  std::string name;  ///< what it is ("flange", "spindle", "upper arm (A2)")
+  int link = kA1;    ///< chain index of the link whose frame carries it (kA1 .. kSpin)
   Eigen::Vector3d a = Eigen::Vector3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  double radius = 0.0;     ///< [mm]
-  bool plane = true;       ///< also checked against the table-top plane (not only the disk and the part)
+  double radius = 0.0;  ///< [mm]
+  bool plane = true;    ///< also checked against the table-top plane (not only the disk and the part)
 };
 
 /// The obstacles, fixed in {B}.
@@ -29,7 +29,7 @@ struct CollisionScene {
   double table_radius = 500.0;    ///< the table disk: top at z = 0, centre on the E2 axis [mm]
   double table_thickness = 80.0;  ///< it reaches down to z = -thickness [mm]
   bool has_part_box = false;
-  Pose X_BP = Pose::Identity();   ///< the frame the part box is aligned with (the part frame)
+  Pose X_BP = Pose::Identity();                       ///< the frame the part box is aligned with (the part frame)
   Eigen::Vector3d box_min = Eigen::Vector3d::Zero();  ///< part box corners in that frame [mm]
   Eigen::Vector3d box_max = Eigen::Vector3d::Zero();
 };
@@ -68,8 +68,8 @@ bool clsf_feed_extent(const std::string& clsf_path, Eigen::Vector3d& box_min, Ei
 
 /// The smallest clearance of one posture, and between what.
 struct Clearance {
-  double distance = 0.0;          ///< signed [mm]; < 0: in collision
-  int capsule = -1;               ///< index into CollisionModel::capsules
+  double distance = 0.0;  ///< signed [mm]; < 0: in collision
+  int capsule = -1;       ///< index into CollisionModel::capsules
   Obstacle obstacle = Obstacle::kNone;
 };
 
