@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <unistd.h>
@@ -10,9 +11,22 @@
 #include "millcell/clsf.hpp"
 #include "millcell/error.hpp"
 
+namespace {
+
+// The reader streams from a path: one file in /dev/shm (memory) per process, rewritten per input and
+// removed at exit (a plain array: it outlives every static destructor the exit handler could run after).
+char input_path[64];
+
+void remove_input() { ::unlink(input_path); }
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  // The reader streams from a path: one file in /dev/shm (memory) per process, rewritten per input.
-  static const std::string path = "/dev/shm/millcell_fuzz_clsf_" + std::to_string(::getpid()) + ".cls";
+  static const std::string path = [] {
+    std::snprintf(input_path, sizeof input_path, "/dev/shm/millcell_fuzz_clsf_%ld.cls", static_cast<long>(::getpid()));
+    std::atexit(remove_input);
+    return std::string(input_path);
+  }();
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return 0;
   std::fwrite(data, 1, size, f);
