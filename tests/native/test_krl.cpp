@@ -76,6 +76,13 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
+// Post options writing into a fresh scratch directory.
+PostOptions scratch_post(const std::string& name) {
+  PostOptions o;
+  o.krl.directory = scratch(name).string();
+  return o;
+}
+
 std::vector<std::string> listing(const fs::path& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
@@ -513,10 +520,7 @@ TEST(KrlPost, UnreachableTargetIsReported) {
 // the whole operation. A target no posture reaches gets the plain cause in the message.
 TEST(KrlPost, WallsFirstJobPostsFromTheStartSearch) {
   const auto wc = example_ptr();
-  const fs::path dir = scratch("walls_first");
-  PostOptions o;
-  o.krl.directory = dir.string();
-  KrlPost post(wc, o);
+  KrlPost post(wc, scratch_post("walls_first"));
   post.operation();
   ASSERT_TRUE(post.move(1, "rapid_move", Eigen::Vector3d(560.0, -440.0, 150.0), Eigen::Vector3d::UnitX(), true, 0.0))
       << post.failure().message(*wc);
@@ -552,10 +556,7 @@ TEST(KrlPost, WallsFirstJobPostsFromTheStartSearch) {
 // start posture (a PTP with E2 beyond 90 deg) and posts the whole line.
 TEST(KrlPost, FirstPointNeedingTheTableTurnedPosts) {
   const auto wc = example_ptr();
-  const fs::path dir = scratch("table_turned");
-  PostOptions o;
-  o.krl.directory = dir.string();
-  KrlPost post(wc, o);
+  KrlPost post(wc, scratch_post("table_turned"));
   post.operation();
   const Eigen::Vector3d axis = Eigen::Vector3d(-1.0, 0.0, -0.6).normalized();
   for (int k = 0; k < 200; ++k) {
