@@ -28,6 +28,7 @@ const char* to_string(InterpolationFault fault) {
     case InterpolationFault::kFlip: return "flip";
     case InterpolationFault::kSingular: return "singular";
     case InterpolationFault::kOffPath: return "off the tracker's path";
+    case InterpolationFault::kCollision: return "collision";
   }
   return "?";
 }
@@ -155,6 +156,13 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
       const double dev = std::acos(std::clamp(X.linear().col(2).dot(great_circle(z0, z1, s)), -1.0, 1.0));
       out.axis_deviation = std::max(out.axis_deviation, dev);
       if (dev > opt_.axis_tolerance) out.fault = InterpolationFault::kOffPath;
+    }
+    if (out.fault == InterpolationFault::kNone && collision_ != nullptr && i < n) {
+      const Clearance c = collision_->check(q);
+      if (c.distance < 0.0) {
+        out.fault = InterpolationFault::kCollision;
+        out.capsule = c.capsule;
+      }
     }
     if (out.fault != InterpolationFault::kNone) {
       out.s = s;

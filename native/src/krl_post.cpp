@@ -94,7 +94,8 @@ KrlPost::KrlPost(std::shared_ptr<const Workcell> wc, PostOptions options)
   if (!options_.trace_path.empty()) OutputSet::check_target(path_from_utf8(options_.trace_path));
   if (options_.collision) {
     collision_ = std::make_unique<CollisionChecker>(*wc_, *options_.collision);
-    start_.set_collision(collision_.get());  // fresh starts avoid colliding postures
+    start_.set_collision(collision_.get());         // fresh starts avoid colliding postures
+    interpolation_.set_collision(collision_.get());  // and the controller's path between points is checked
   }
   if (!options_.report_dir.empty()) {
     if (!report_available()) throw InputError(std::string("report: ") + report_unavailable_reason());
@@ -306,11 +307,14 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
     failure_.z_BT = at.z_BT;
     std::string what = to_string(c.fault);
     if (c.joint >= 0) what += " at " + wc_->link(c.joint).axis;
+    if (c.capsule >= 0) what += " of the " + collision_->model().capsules[static_cast<std::size_t>(c.capsule)].name;
     failure_.interpolation = "the controller's interpolation of the LIN to this point fails (" + what + " at s = " +
                              format_fixed(c.s, 3) + " of the motion) and inserted tracked points do not mend it";
     if (recorder_) recorder_->failure(cl_line, failure_.interpolation);
     return false;
   };
+  // A collision near the end may be the end's own: then that is the failure (emit() would find it).
+  if (c.fault == InterpolationFault::kCollision && collides(cl_line, target, r)) return false;
   if (depth >= kMaxDepth) return fail(r, target);
   // Half way along the tracker's path: the straight line and the tool axis' great-circle turn.
   Target mid;
@@ -322,6 +326,10 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
   tracker_.reset(last_q_);
   const TrackResult m = tracker_.track(mid);
   if (m.status != TrackStatus::kOk) return fail(m, mid);
+  // The path itself collides, not only the controller's interpolation of it.
+  if (collides(cl_line, mid, m, ", on the way to this point (half way along a LIN the interpolation check split)")) {
+    return false;
+  }
   if (!write_lin(cl_line, kInsertedEvent, mid, m, depth + 1)) return false;
   const TrackResult e = tracker_.track(target);
   if (e.status != TrackStatus::kOk) return fail(e, target);
@@ -488,7 +496,7 @@ void KrlPost::open_trace() {
   std::fputs(kTraceHeader, trace_);
 }
 
-bool KrlPost::collides(long cl_line, const Target& target, const TrackResult& r) {
+bool KrlPost::collides(long cl_line, const Target& target, const TrackResult& r, std::string_view where) {
   if (!collision_) return false;
   clearance_ = collision_->check(r.q, &colliding_);
   if (colliding_.empty()) return false;
@@ -504,6 +512,7 @@ bool KrlPost::collides(long cl_line, const Target& target, const TrackResult& r)
   failure_.collision = "collision: " + names + " (deepest: " + worst.name + " in the " + to_string(clearance_.obstacle) +
                        " by " + format_fixed(-clearance_.distance, 1) + " mm) with the tool tip at (" + format_fixed(target.p_BT.x(), 3) +
                        ", " + format_fixed(target.p_BT.y(), 3) + ", " + format_fixed(target.p_BT.z(), 3) + ") mm in {B}";
+  failure_.collision += where;
   if (recorder_) recorder_->failure(cl_line, failure_.collision);
   return true;
 }

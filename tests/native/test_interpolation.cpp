@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "millcell/collision.hpp"
 #include "millcell/interpolation_check.hpp"
 #include "millcell/krl_pose.hpp"
+#include "millcell/start_search.hpp"
 #include "millcell/tracker.hpp"
 #include "millcell/workcell_io.hpp"
 
@@ -101,3 +103,31 @@ TEST(InterpolationCheck, ACircTheArmFollowsAlonePasses) {
 }
 
 }  // namespace
+
+// A 300 mm LIN along the table's edge, 40 to 10 mm above it, the tool axis 5 deg above the horizontal
+// pointing out over the edge: both ends are clear of the table, but half way along the controller's path
+// (and the tracker's) the spindle holder dips into the table disk. With the collision checker the check
+// names it; without, the motion passes (the post wrote such a LIN before).
+TEST(InterpolationCheck, ACollisionAlongTheLinIsFound) {
+  const Eigen::Vector3d axis(-0.7044160, -0.7044160, 0.0871557);
+  CollisionChecker checker(cell(), default_collision_model(cell()));
+  StartSearch search(cell(), TrackerOptions{});
+  search.set_collision(&checker);
+  const StartResult start = search.find(Target{Eigen::Vector3d(-450.0, 150.0, 40.0), axis}, cell().home());
+  ASSERT_TRUE(start.found);
+  PathTracker tracker(cell(), TrackerOptions{});
+  tracker.reset(start.q);
+  const TrackResult& end = tracker.track(Target{Eigen::Vector3d(-450.0, -150.0, 10.0), axis});
+  ASSERT_EQ(end.status, TrackStatus::kOk);
+  EXPECT_GT(checker.check(start.q).distance, 0.0);
+  EXPECT_GT(checker.check(end.q).distance, 0.0);
+  InterpolationCheck check(cell(), TrackerOptions{});
+  EXPECT_TRUE(check.lin(start.q, end.q).ok());
+  check.set_collision(&checker);
+  const InterpolationResult r = check.lin(start.q, end.q);
+  EXPECT_EQ(r.fault, InterpolationFault::kCollision);
+  ASSERT_GE(r.capsule, 0);
+  EXPECT_EQ(checker.model().capsules[static_cast<std::size_t>(r.capsule)].name, "spindle holder");
+  EXPECT_GT(r.s, 0.0);  // strictly between the clear ends (the first colliding sample)
+  EXPECT_LT(r.s, 1.0);
+}

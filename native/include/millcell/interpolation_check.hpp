@@ -13,10 +13,13 @@
 // written end posture (the same turn of every axis), and its tool axis must stay within axis_tolerance
 // of the tracker's path (the tool axis turning on the great circle from the start to the end axis, the
 // way the tracker's sub-targets turn it; the tip is on the same straight line in both).
+// With a collision checker (set_collision), every sample but the last (the written end, checked as a
+// point) must also be free of collisions.
 // PTP motions need no such check: the controller interpolates them linearly in axis space, which stays
-// within the limits when both ends do.
+// within the limits when both ends do (their sweep is collision-checked: CollisionChecker::check_ptp).
 #pragma once
 
+#include "millcell/collision.hpp"
 #include "millcell/kinematics.hpp"
 #include "millcell/start_search.hpp"
 #include "millcell/tracker.hpp"
@@ -34,15 +37,16 @@ struct InterpolationOptions {
   double max_joint_step = 0.2;    ///< [rad] an arm axis changing more between neighbouring samples: a flip
 };
 
-enum class InterpolationFault { kNone, kUnreachable, kJointLimit, kFlip, kSingular, kOffPath };
+enum class InterpolationFault { kNone, kUnreachable, kJointLimit, kFlip, kSingular, kOffPath, kCollision };
 
-/// "ok", "unreachable", "joint limit", "flip", "singular", "off the tracker's path".
+/// "ok", "unreachable", "joint limit", "flip", "singular", "off the tracker's path", "collision".
 const char* to_string(InterpolationFault fault);
 
 struct InterpolationResult {
   InterpolationFault fault = InterpolationFault::kNone;
   double s = 0.0;               ///< the first failing sample
   int joint = -1;               ///< kJointLimit / kFlip: the arm joint (kA1 .. kA6)
+  int capsule = -1;             ///< kCollision: the deepest capsule (index into the collision model)
   double axis_deviation = 0.0;  ///< largest tool-axis deviation over the samples [rad]
   int samples = 0;              ///< samples evaluated
   bool ok() const { return fault == InterpolationFault::kNone; }
@@ -62,6 +66,9 @@ class InterpolationCheck {
   InterpolationResult circ(const JointVector& q0, const JointVector& q_aux, const JointVector& q1);
 
   const InterpolationOptions& options() const { return opt_; }
+  /// Checks every sample against `checker` too (nullptr: no collision check; the caller's, which must
+  /// outlive this).
+  void set_collision(CollisionChecker* checker) { collision_ = checker; }
 
  private:
   // The TCP position at s: the straight line (aux == nullptr) or the circle through aux.
@@ -74,6 +81,7 @@ class InterpolationCheck {
   InterpolationOptions opt_;
   StartSearch ik_;
   KinematicsData data_;
+  CollisionChecker* collision_ = nullptr;
 };
 
 }  // namespace millcell

@@ -162,7 +162,7 @@ class KrlPost {
   void open_trace();
   void trace_row(long cl_line, std::string_view event, const Target& target, const TrackResult& r);
   bool ptp_collides(long cl_line, const JointVector& from, const Target& target, const TrackResult& r);
-  bool collides(long cl_line, const Target& target, const TrackResult& r);
+  bool collides(long cl_line, const Target& target, const TrackResult& r, std::string_view where = {});
   void record(long cl_line, const Target& target, const TrackResult& r, const Eigen::Vector3d& p_P);
   void time_motion(long cl_line, bool ptp, const JointVector& axes, const Target& target, std::size_t parts,
                    double length = -1.0);
