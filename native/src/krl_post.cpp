@@ -314,7 +314,10 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
     return false;
   };
   // A collision near the end may be the end's own: then that is the failure (emit() would find it).
-  if (c.fault == InterpolationFault::kCollision && collides(cl_line, target, r)) return false;
+  if (c.fault == InterpolationFault::kCollision && collides(cl_line, target, r)) {
+    record(cl_line, target, r, X_BP_.inverse() * target.p_BT);  // the report shows the colliding posture, as emit()'s
+    return false;
+  }
   if (depth >= kMaxDepth) return fail(r, target);
   // Half way along the tracker's path: the straight line and the tool axis' great-circle turn.
   Target mid;
@@ -328,6 +331,7 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
   if (m.status != TrackStatus::kOk) return fail(m, mid);
   // The path itself collides, not only the controller's interpolation of it.
   if (collides(cl_line, mid, m, ", on the way to this point (half way along a LIN the interpolation check split)")) {
+    record(cl_line, mid, m, X_BP_.inverse() * mid.p_BT);
     return false;
   }
   if (!write_lin(cl_line, kInsertedEvent, mid, m, depth + 1)) return false;
