@@ -232,8 +232,7 @@ std::string ptp_collision_text(const SweepClearance& c, const CollisionModel& mo
          " of the motion (a PTP moves every axis at once, linearly in axis space)";
 }
 
-SweepClearance CollisionChecker::check_ptp(const JointVector& from, const JointVector& to, std::vector<int>* colliding,
-                                           double min_step) {
+SweepClearance CollisionChecker::check_ptp(const JointVector& from, const JointVector& to, double min_step) {
   const JointVector d = to - from;
   // The fastest any point can move per unit of s: the revolute joints' turns at the lever, the track's move.
   double speed = std::abs(d[kTrack]);
@@ -242,17 +241,14 @@ SweepClearance CollisionChecker::check_ptp(const JointVector& from, const JointV
   }
   SweepClearance out;
   out.clearance.distance = std::numeric_limits<double>::infinity();
-  if (colliding != nullptr) colliding->clear();
   if (!(speed > 0.0)) return out;
   min_step = std::max(min_step, 1e-3);
-  std::vector<int> scratch;
   for (double s = min_step / speed; s < 1.0;) {
-    const Clearance c = check(from + s * d, &scratch);
+    const Clearance c = check(from + s * d);
     ++out.samples;
     if (c.distance < out.clearance.distance) {
       out.clearance = c;
       out.s = s;
-      if (colliding != nullptr && c.distance < 0.0) *colliding = scratch;
     }
     // In collision: on in small steps to the deepest posture of this stretch, then stop.
     if (out.clearance.distance < 0.0 && c.distance >= 0.0) break;

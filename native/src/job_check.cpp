@@ -65,14 +65,19 @@ JobCheck::JobCheck(const Job& job)
   }
 }
 
+PointCause JobCheck::collision_cause(PointCause::Kind kind, const Clearance& c) const {
+  PointCause why;
+  why.kind = kind;
+  why.capsule = collision_->model().capsules[static_cast<std::size_t>(c.capsule)].name;
+  why.obstacle = c.obstacle;
+  why.depth = -c.distance;
+  return why;
+}
+
 bool JobCheck::ptp_collides(const JointVector& from, const JointVector& to, bool to_home, PointCause& why) {
   const SweepClearance c = collision_->check_ptp(from, to);
   if (c.clearance.distance >= 0.0) return false;
-  why = PointCause{};
-  why.kind = PointCause::Kind::kPtpCollision;
-  why.capsule = collision_->model().capsules[static_cast<std::size_t>(c.clearance.capsule)].name;
-  why.obstacle = c.clearance.obstacle;
-  why.depth = -c.clearance.distance;
+  why = collision_cause(PointCause::Kind::kPtpCollision, c.clearance);
   why.to_home = to_home;
   return true;
 }
@@ -88,11 +93,7 @@ const TrackResult* JobCheck::point(const Target& target, bool fresh, bool first,
       const bool ptp = first || restarted;  // the post reaches this point by a PTP
       return ptp && ptp_collides(before, t.result->q, false, why) ? nullptr : t.result;
     }
-    why = PointCause{};
-    why.kind = PointCause::Kind::kCollision;
-    why.capsule = collision_->model().capsules[static_cast<std::size_t>(c.capsule)].name;
-    why.obstacle = c.obstacle;
-    why.depth = -c.distance;
+    why = collision_cause(PointCause::Kind::kCollision, c);
     return nullptr;
   }
   why = PointCause{};

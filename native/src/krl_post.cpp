@@ -314,10 +314,7 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
     return false;
   };
   // A collision near the end may be the end's own: then that is the failure (emit() would find it).
-  if (c.fault == InterpolationFault::kCollision && collides(cl_line, target, r)) {
-    record(cl_line, target, r, X_BP_.inverse() * target.p_BT);  // the report shows the colliding posture, as emit()'s
-    return false;
-  }
+  if (c.fault == InterpolationFault::kCollision && collides(cl_line, target, r)) return false;
   if (depth >= kMaxDepth) return fail(r, target);
   // Half way along the tracker's path: the straight line and the tool axis' great-circle turn.
   Target mid;
@@ -331,7 +328,6 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
   if (m.status != TrackStatus::kOk) return fail(m, mid);
   // The path itself collides, not only the controller's interpolation of it.
   if (collides(cl_line, mid, m, ", on the way to this point (half way along a LIN the interpolation check split)")) {
-    record(cl_line, mid, m, X_BP_.inverse() * mid.p_BT);
     return false;
   }
   if (!write_lin(cl_line, kInsertedEvent, mid, m, depth + 1)) return false;
@@ -344,14 +340,8 @@ bool KrlPost::emit(long cl_line, std::string_view event, const Target& target, c
                    const JointVector* aux, double length) {
   const Eigen::Vector3d p_P = X_BP_.inverse() * target.p_BT;
   const Eigen::Vector3d z_P = X_BP_.linear().transpose() * target.z_BT;
-  if (collides(cl_line, target, r)) {
-    record(cl_line, target, r, p_P);  // the report shows the colliding posture
-    return false;
-  }
-  if ((!has_point_ || ptp) && ptp_collides(cl_line, has_point_ ? last_q_ : wc_->home(), target, r)) {
-    record(cl_line, target, r, p_P);
-    return false;
-  }
+  if (collides(cl_line, target, r)) return false;
+  if ((!has_point_ || ptp) && ptp_collides(cl_line, has_point_ ? last_q_ : wc_->home(), target, r)) return false;
   const JointVector axes = wc_->axes_from_joints(r.q);
   const std::size_t parts = program_.parts();
   if (!has_point_) {
@@ -510,31 +500,37 @@ bool KrlPost::collides(long cl_line, const Target& target, const TrackResult& r,
     names += collision_->model().capsules[static_cast<std::size_t>(i)].name;
   }
   const Capsule& worst = collision_->model().capsules[static_cast<std::size_t>(clearance_.capsule)];
-  failure_.result = r;
-  failure_.p_BT = target.p_BT;
-  failure_.z_BT = target.z_BT;
-  failure_.collision = "collision: " + names + " (deepest: " + worst.name + " in the " + to_string(clearance_.obstacle) +
-                       " by " + format_fixed(-clearance_.distance, 1) + " mm) with the tool tip at (" + format_fixed(target.p_BT.x(), 3) +
-                       ", " + format_fixed(target.p_BT.y(), 3) + ", " + format_fixed(target.p_BT.z(), 3) + ") mm in {B}";
-  failure_.collision += where;
-  if (recorder_) recorder_->failure(cl_line, failure_.collision);
+  collision_failure(cl_line, target, r,
+                    "collision: " + names + " (deepest: " + worst.name + " in the " + to_string(clearance_.obstacle) +
+                        " by " + format_fixed(-clearance_.distance, 1) + " mm) with the tool tip at " + tip_text(target) +
+                        std::string(where));
   return true;
 }
 
 // The PTP to a first or fresh point, from HOME or the last point.
 bool KrlPost::ptp_collides(long cl_line, const JointVector& from, const Target& target, const TrackResult& r) {
   if (!collision_) return false;
-  const SweepClearance c = collision_->check_ptp(from, r.q, &colliding_);
+  const SweepClearance c = collision_->check_ptp(from, r.q);
   if (c.clearance.distance >= 0.0) return false;
+  collision_failure(cl_line, target, r,
+                    "collision on the PTP to this point: " + ptp_collision_text(c, collision_->model()) + "; the tool tip at " +
+                        tip_text(target) + ": approach it from a safe height (a retract before the rapid to it)");
+  return true;
+}
+
+std::string KrlPost::tip_text(const Target& target) {
+  return "(" + format_fixed(target.p_BT.x(), 3) + ", " + format_fixed(target.p_BT.y(), 3) + ", " +
+         format_fixed(target.p_BT.z(), 3) + ") mm in {B}";
+}
+
+// The failure of a colliding posture (or motion to it); the report shows that posture.
+void KrlPost::collision_failure(long cl_line, const Target& target, const TrackResult& r, std::string text) {
   failure_.result = r;
   failure_.p_BT = target.p_BT;
   failure_.z_BT = target.z_BT;
-  failure_.collision = "collision on the PTP to this point: " + ptp_collision_text(c, collision_->model()) +
-                       "; the tool tip at (" + format_fixed(target.p_BT.x(), 3) + ", " + format_fixed(target.p_BT.y(), 3) +
-                       ", " + format_fixed(target.p_BT.z(), 3) + ") mm in {B}: approach it from a safe height (a retract "
-                       "before the rapid to it)";
+  failure_.collision = std::move(text);
   if (recorder_) recorder_->failure(cl_line, failure_.collision);
-  return true;
+  record(cl_line, target, r, X_BP_.inverse() * target.p_BT);
 }
 
 void KrlPost::record(long cl_line, const Target& target, const TrackResult& r, const Eigen::Vector3d& p_P) {
@@ -623,7 +619,7 @@ KrlFiles KrlPost::commit() {
   }
   check_operation_size();
   if (has_point_ && collision_) {  // the program's last motion: PTP HOME
-    const SweepClearance c = collision_->check_ptp(last_q_, wc_->home(), &colliding_);
+    const SweepClearance c = collision_->check_ptp(last_q_, wc_->home());
     if (c.clearance.distance < 0.0) {
       discard();
       throw InputError("collision on the PTP HOME after the last point (CLSF line " + std::to_string(last_cl_line_) +

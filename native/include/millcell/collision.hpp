@@ -105,9 +105,8 @@ class CollisionChecker {
   /// each checked posture the next is as far along as no point of the arm can move more than that
   /// posture's clearance (at least `min_step` mm), every point's speed bounded by the joints' moves
   /// times `lever()`. In the first colliding stretch it goes on in `min_step`s to its deepest posture,
-  /// which it returns (`colliding` gets its capsules), and stops.
-  SweepClearance check_ptp(const JointVector& from, const JointVector& to, std::vector<int>* colliding = nullptr,
-                           double min_step = 2.0);
+  /// which it returns, and stops.
+  SweepClearance check_ptp(const JointVector& from, const JointVector& to, double min_step = 2.0);
   /// A bound on any capsule point's distance from any joint axis [mm]: the chain's lengths, the track's
   /// travel and the capsules' own extent.
   double lever() const { return lever_; }

@@ -108,6 +108,7 @@ class JobCheck {
   const TrackResult* point(const Target& target, bool fresh, bool first, bool& restarted, PointCause& why);
   // A collision of the PTP from `from` to `to` as the cause `why` (false: none).
   bool ptp_collides(const JointVector& from, const JointVector& to, bool to_home, PointCause& why);
+  PointCause collision_cause(PointCause::Kind kind, const Clearance& c) const;
   void met(CheckResult& out, const TrackResult& r);
   static void unmet(CheckResult& out, long cl_line, const PointCause& why);
 

@@ -163,6 +163,8 @@ class KrlPost {
   void trace_row(long cl_line, std::string_view event, const Target& target, const TrackResult& r);
   bool ptp_collides(long cl_line, const JointVector& from, const Target& target, const TrackResult& r);
   bool collides(long cl_line, const Target& target, const TrackResult& r, std::string_view where = {});
+  static std::string tip_text(const Target& target);
+  void collision_failure(long cl_line, const Target& target, const TrackResult& r, std::string text);
   void record(long cl_line, const Target& target, const TrackResult& r, const Eigen::Vector3d& p_P);
   void time_motion(long cl_line, bool ptp, const JointVector& axes, const Target& target, std::size_t parts,
                    double length = -1.0);
