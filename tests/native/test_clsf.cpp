@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -417,6 +419,58 @@ TEST(Clsf, StreamsAcrossBufferBoundaries) {
   ASSERT_TRUE(reader.next(r));
   EXPECT_EQ(r.kind, ClsfKind::kEndOfPath);
   EXPECT_FALSE(reader.next(r));
+}
+
+// Every number reads as the double std::from_chars gives, bit for bit: plain decimals of every length
+// (the reader's exact fast path, and past it: more than 19 digits, more than 2^53, more than 22
+// decimals), leading zeros, a bare point, signs, and exponents (from_chars itself).
+TEST(Clsf, NumbersReadAsFromChars) {
+  std::mt19937_64 rng(28);
+  auto digits = [&](int n) {
+    std::string d;
+    for (int i = 0; i < n; ++i) d += static_cast<char>('0' + rng() % 10);
+    return d;
+  };
+  std::vector<std::string> numbers = {"0",
+                                      "-0",
+                                      "-0.000",
+                                      ".5",
+                                      "-.5",
+                                      "5.",
+                                      "9007.199254740992",
+                                      "9007.199254740993",
+                                      "0.1234567890123456789012",
+                                      "1e5",
+                                      "-2.5E-3",
+                                      "00000000000000000001.25",
+                                      "0.30000000000000004",
+                                      "12.3456789012345678901"};
+  for (int i = 0; i < 20000; ++i) {
+    std::string n = rng() % 2 ? "-" : "";
+    n += digits(static_cast<int>(rng() % 7));  // within the reader's 1e6 mm
+    if (rng() % 4 != 0) n += "." + digits(static_cast<int>(rng() % 26));
+    if (n.empty() || n == "-" || n == "." || n == "-.") n += "7";
+    if (rng() % 16 == 0) n += "E" + std::to_string(-static_cast<int>(rng() % 20));
+    numbers.push_back(n);
+  }
+  while (numbers.size() % 3 != 0) numbers.emplace_back("1");
+  std::string text = "TOOL PATH/OP,TOOL,T\n";
+  for (std::size_t i = 0; i < numbers.size(); i += 3) {
+    text += "GOTO/" + numbers[i] + "," + numbers[i + 1] + "," + numbers[i + 2] + "\n";
+  }
+  text += "END-OF-PATH\n";
+  ClsfReader reader(write_temp("numbers.cls", text));
+  ClsfRecord r;
+  ASSERT_TRUE(reader.next(r));
+  for (std::size_t i = 0; i < numbers.size(); i += 3) {
+    ASSERT_TRUE(reader.next(r));
+    for (int k = 0; k < 3; ++k) {
+      const std::string& n = numbers[i + static_cast<std::size_t>(k)];
+      double expected = 0.0;
+      std::from_chars(n.data(), n.data() + n.size(), expected);
+      ASSERT_EQ(std::memcmp(&expected, &r.point[k], sizeof(double)), 0) << n << " read as " << r.point[k];
+    }
+  }
 }
 
 // A UTF-8 byte order mark, CR LF line ends and blank lines do not disturb the records or line numbers.

@@ -1,13 +1,14 @@
 // Streaming CLSF reader (see clsf.hpp). A fixed 1 MiB read buffer, statements assembled in reused
-// strings, arguments parsed with std::from_chars: no heap allocation per GOTO once warmed up. The
-// record rules (arity, numbers, words of each record kind) are in clsf_rules.cpp, the NURBS/ record and
-// its B-spline in clsf_nurbs.cpp.
+// strings, arguments parsed with std::from_chars (plain decimals by an exact fast path): no heap allocation per GOTO
+// once warmed up. The record rules (arity, numbers, words of each record kind) are in clsf_rules.cpp, the NURBS/ record
+// and its B-spline in clsf_nurbs.cpp.
 #include "millcell/io/clsf.hpp"
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +30,36 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' |
 void trim_range(const std::string& s, std::size_t& b, std::size_t& e) {
   while (b < e && is_space(s[b])) ++b;
   while (e > b && is_space(s[e - 1])) --e;
+}
+
+// A plain decimal number ("-12.345": a sign, digits and at most one point, no exponent) of at most 19
+// digits whose digits m fit a double exactly (m <= 2^53) with at most 22 after the point: m / 10^k is
+// one correctly rounded division of two exact doubles (Clinger's fast path), so v is the double
+// std::from_chars gives, at a fraction of its cost. False: anything else (std::from_chars decides).
+bool plain_decimal(const char* first, const char* last, double& v) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const bool negative = first != last && *first == '-';
+  if (negative) ++first;
+  std::uint64_t m = 0;
+  int digits = 0;
+  int after_point = -1;  // digits after the point; -1: no point
+  for (; first != last; ++first) {
+    const char c = *first;
+    if (c >= '0' && c <= '9') {
+      if (++digits > 19) return false;
+      m = 10 * m + static_cast<std::uint64_t>(c - '0');
+      if (after_point >= 0) ++after_point;
+    } else if (c == '.' && after_point < 0) {
+      after_point = 0;
+    } else {
+      return false;
+    }
+  }
+  if (digits == 0 || m > (std::uint64_t{1} << 53) || after_point > 22) return false;
+  v = static_cast<double>(m) / kPow10[after_point < 0 ? 0 : after_point];
+  if (negative) v = -v;
+  return true;
 }
 
 }  // namespace
@@ -242,11 +273,15 @@ void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec)
         const char* last = statement.data() + ae;
         if (first != last && *first == '+') ++first;
         double v = 0.0;
-        const auto res = std::from_chars(first, last, v);
-        arg.is_number =
-            ab != ae && res.ptr == last && (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
-        if (arg.is_number && res.ec == std::errc::result_out_of_range) {
-          v = std::strtod(arg.word.c_str(), nullptr);  // +-inf on overflow (rejected later), 0 on underflow
+        if (ab != ae && plain_decimal(first, last, v)) {
+          arg.is_number = true;
+        } else {
+          const auto res = std::from_chars(first, last, v);
+          arg.is_number =
+              ab != ae && res.ptr == last && (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
+          if (arg.is_number && res.ec == std::errc::result_out_of_range) {
+            v = std::strtod(arg.word.c_str(), nullptr);  // +-inf on overflow (rejected later), 0 on underflow
+          }
         }
         arg.number = arg.is_number ? v : 0.0;
         if (comma == std::string::npos) break;
