@@ -187,7 +187,10 @@ double CollisionChecker::clearance_bound(const KinematicsData& data) const {
     const std::size_t f = static_cast<std::size_t>(c.link) + 1;
     const Pose& X0 = anchor_frames_[f];
     const Pose& X1 = data.X_BF[f];
-    moved2 = std::max({moved2, (X1 * c.a - X0 * c.a).squaredNorm(), (X1 * c.b - X0 * c.b).squaredNorm()});
+    // X1 p - X0 p = (R1 - R0) p + (t1 - t0): one product per point (rounding far below kClearMargin)
+    const Eigen::Matrix3d dR = X1.linear() - X0.linear();
+    const Eigen::Vector3d dt = X1.translation() - X0.translation();
+    moved2 = std::max({moved2, (dR * c.a + dt).squaredNorm(), (dR * c.b + dt).squaredNorm()});
   }
   return anchor_distance_ - std::sqrt(moved2) - kClearMargin;
 }
