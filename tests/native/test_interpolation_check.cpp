@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/SVD>
 
 #include "millcell/io/workcell_file.hpp"
 #include "millcell/krl/interpolation_check.hpp"
@@ -178,4 +179,57 @@ TEST(InterpolationCheck, SkippedSampleChecksNeverMissACollision) {
   EXPECT_GT(collisions, 0);
   EXPECT_GT(clear, 0);
   EXPECT_GT(skipped, 0);
+}
+
+// The tracked end (TrackedEnd: the tracker's frames, Jacobian and singular values of q1) changes no
+// result: the same fault, sample, joint and deviation as the closed form's own end sample and bounds,
+// on LINs along a tracked path and on LINs through the wrist singularity, where its singular values
+// must not prove a sample regular.
+TEST(InterpolationCheck, TheTrackedEndChangesNoResult) {
+  InterpolationCheck plain(cell(), TrackerOptions{});
+  InterpolationCheck tracked_end(cell(), TrackerOptions{});
+  auto same = [&](const JointVector& q0, const JointVector& q1, const TrackedEnd& end) {
+    const InterpolationResult a = plain.lin(q0, q1);
+    const InterpolationResult b = tracked_end.lin(q0, q1, &end);
+    EXPECT_EQ(a.fault, b.fault);
+    EXPECT_EQ(a.s, b.s);
+    EXPECT_EQ(a.joint, b.joint);
+    EXPECT_EQ(a.samples, b.samples);
+    EXPECT_EQ(a.axis_deviation, b.axis_deviation);
+    return a.fault;
+  };
+  auto end_of = [](const PathTracker& t) {
+    return TrackedEnd{&t.frames(), std::sqrt(t.conditioning().l_min), std::sqrt(t.conditioning().l_max)};
+  };
+  PathTracker tracker(cell(), TrackerOptions{});
+  KinematicsData data;
+  const Pose X = forward_kinematics(cell(), data, cell().home());
+  JointVector q0 = cell().home();
+  int lins = 0;
+  for (int i = 1; i <= 200; ++i) {  // 1 mm steps, the tool axis tilting 0.2 deg per step
+    const double a = 0.0035 * i;
+    const Eigen::Vector3d z = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()) * X.linear().col(2);
+    const Target t{X.translation() + Eigen::Vector3d(i, 0.3 * i, 0.0), z};
+    if (tracker.track(t).status != TrackStatus::kOk) break;
+    EXPECT_EQ(same(q0, tracker.q(), end_of(tracker)), InterpolationFault::kNone);
+    q0 = tracker.q();
+    ++lins;
+  }
+  EXPECT_EQ(lins, 200);
+  // A5 from -2 deg to +0.05 .. +2 deg: the LIN passes the wrist singularity near its end or its middle.
+  std::vector<InterpolationFault> faults;
+  for (const double a5 : {0.05, 0.2, 0.5, 2.0}) {
+    const JointVector from = home_with({{kA5, -2.0}});
+    const JointVector to = home_with({{kA5, a5}});
+    KinematicsData frames;
+    tcp_jacobian(cell(), frames, to);
+    const Eigen::JacobiSVD<ArmJacobian> svd(
+        arm_jacobian(frames).array().colwise() *
+        (Eigen::Matrix<double, 6, 1>() << Eigen::Vector3d::Constant(1.0 / cell().characteristic_length()),
+         Eigen::Vector3d::Ones())
+            .finished()
+            .array());
+    faults.push_back(same(from, to, TrackedEnd{&frames, svd.singularValues()[5], svd.singularValues()[0]}));
+  }
+  EXPECT_NE(std::count(faults.begin(), faults.end(), InterpolationFault::kNone), 4);
 }

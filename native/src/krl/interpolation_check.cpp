@@ -61,6 +61,43 @@ InterpolationFault InterpolationCheck::sample(const Pose& X, const JointVector& 
     return InterpolationFault::kUnreachable;  // the closed form found no solution on this branch
   }
   if (branch_of(data_) != branch) return InterpolationFault::kFlip;
+  // data_ holds q's frames with the spin at 0: only the TCP frame differs with q's spin.
+  forward_kinematics_from(wc_, data_, q, kSpin);
+  jacobian_of_frames(wc_, data_);
+  return arm_tests(q, q_near, arm_jacobian(data_), joint);
+}
+
+// The last sample (s = 1) of a LIN to the tracked posture q1: the closed form at the end pose is q1 on
+// its turn nearest the previous sample (the tracker met that pose, on that branch), so the same tests
+// run on q1's own frames and Jacobian instead of solving the arm again (docs/TRACKING.md "The
+// interpolation check"). X is the sample's pose (the slerp at s = 1, q1's TCP pose up to rounding).
+InterpolationFault InterpolationCheck::end_sample(const Pose& X, const JointVector& q_near, const Branch& branch,
+                                                  const JointVector& q1, const KinematicsData& frames1, JointVector& q,
+                                                  int& joint) {
+  if ((end_X_.translation() - X.translation()).norm() > 1e-6 || !end_X_.linear().isApprox(X.linear(), 1e-9)) {
+    return InterpolationFault::kUnreachable;
+  }
+  if (end_branch_ != branch) return InterpolationFault::kFlip;
+  q = q1;
+  for (int j = kA1; j <= kA6; ++j) q[j] = q_near[j] + remainder_2pi(q1[j] - q_near[j]);
+  return arm_tests(q, q_near, arm_jacobian(frames1), joint);
+}
+
+bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm) const {
+  if (end_ == nullptr || !(end_->s_max > 0.0)) return false;
+  ArmJacobian D = J_arm - arm_jacobian(*end_->frames);
+  D.topRows<3>() /= wc_.characteristic_length();
+  // |s_i(J) - s_i(J_end)| <= ||J - J_end||_2 <= ||D||_F; the margins cover the kernel's 1e-9 and rounding.
+  const double delta = D.norm() * (1.0 + 1e-9) + 1e-300;
+  const double s_min = end_->s_min * (1.0 - 1e-8) - delta;
+  const double s_max = end_->s_max * (1.0 + 1e-8) + delta;
+  return s_min >= tracker_.singular_threshold * s_max;
+}
+
+// The tests of an arm posture q at a sample after q_near: A1..A6 limits, no jump, not singular (J_arm:
+// proven by the end's singular values, else by the bound or the exact value).
+InterpolationFault InterpolationCheck::arm_tests(const JointVector& q, const JointVector& q_near,
+                                                 const ArmJacobian& J_arm, int& joint) const {
   double worst = 0.0;
   for (int j = kA1; j <= kA6; ++j) {
     const double over = std::max(wc_.lower()[j] - q[j], q[j] - wc_.upper()[j]);
@@ -76,10 +113,8 @@ InterpolationFault InterpolationCheck::sample(const Pose& X, const JointVector& 
     return InterpolationFault::kFlip;
   }
   joint = -1;
-  // data_ holds q's frames with the spin at 0: only the TCP frame differs with q's spin.
-  forward_kinematics_from(wc_, data_, q, kSpin);
-  jacobian_of_frames(wc_, data_);
-  if (!inverse_condition_at_least(arm_jacobian(data_), wc_.characteristic_length(), tracker_.singular_threshold)) {
+  if (!regular_by_end(J_arm) &&
+      !inverse_condition_at_least(J_arm, wc_.characteristic_length(), tracker_.singular_threshold)) {
     return InterpolationFault::kSingular;
   }
   return InterpolationFault::kNone;
@@ -159,11 +194,13 @@ bool InterpolationCheck::collides(int& capsule) {
   return true;
 }
 
-InterpolationResult InterpolationCheck::lin(const JointVector& q0, const JointVector& q1,
-                                            const KinematicsData* frames1) {
+InterpolationResult InterpolationCheck::lin(const JointVector& q0, const JointVector& q1, const TrackedEnd* end) {
   if (!ik_.supported()) return {};
-  ends(q0, q1, frames1);
-  return replay(q0, q1, Path(X0_.translation(), end_X_.translation()));
+  ends(q0, q1, end != nullptr ? end->frames : nullptr);
+  end_ = end != nullptr && end->frames != nullptr ? end : nullptr;
+  const InterpolationResult out = replay(q0, q1, Path(X0_.translation(), end_X_.translation()));
+  end_ = nullptr;
+  return out;
 }
 
 InterpolationResult InterpolationCheck::circ(const JointVector& q0, const JointVector& q_aux, const JointVector& q1) {
@@ -204,7 +241,8 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
     near[kTable] = q0[kTable] + s * (q1[kTable] - q0[kTable]);
     near[kTrack] = q0[kTrack] + s * (q1[kTrack] - q0[kTrack]);
     ++out.samples;
-    out.fault = sample(X, near, branch, q, out.joint);
+    out.fault = i == n && end_ != nullptr ? end_sample(X, near, branch, q1, *end_->frames, q, out.joint)
+                                          : sample(X, near, branch, q, out.joint);
     if (out.fault == InterpolationFault::kNone) {
       const double dev = std::acos(std::clamp(X.linear().col(2).dot(axis_path.at(s)), -1.0, 1.0));
       out.axis_deviation = std::max(out.axis_deviation, dev);

@@ -266,7 +266,13 @@ bool KrlPost::interpolation_failure(long cl_line, const InterpolationResult& c, 
 bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& target, const TrackResult& r, int depth) {
   // Halvings before giving up: a motion cut into 1024 LINs that still fails has a cause no point fixes.
   static constexpr int kMaxDepth = 10;
-  const InterpolationResult c = interpolation_.lin(last_q_, r.q, tracked_frames(r.q));
+  TrackedEnd tracked;
+  tracked.frames = tracked_frames(r.q);
+  if (tracked.frames != nullptr) {
+    tracked.s_min = std::sqrt(tracker_.conditioning().l_min);
+    tracked.s_max = std::sqrt(tracker_.conditioning().l_max);
+  }
+  const InterpolationResult c = interpolation_.lin(last_q_, r.q, &tracked);
   count_check(cl_line, c);
   if (c.ok()) {
     summary_.max_axis_deviation = std::max(summary_.max_axis_deviation, c.axis_deviation);

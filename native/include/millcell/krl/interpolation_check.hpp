@@ -1,4 +1,4 @@
-// The controller's interpolation of a written motion (docs/KRL.md "Interpolation check").
+// The controller's interpolation of a written motion (docs/TRACKING.md "The interpolation check").
 // Between two written points of a LIN the controller does not know the tracker's postures: it moves the
 // TCP on a straight line in the base (the table frame {B}, coupled to E2), turns the orientation about
 // one axis (the rotation R0^T R1 scaled: slerp), and moves E1 and E2 linearly in axis space, all with the
@@ -56,6 +56,17 @@ struct InterpolationResult {
   bool ok() const { return fault == InterpolationFault::kNone; }
 };
 
+/// A LIN's end posture as the tracker left it (PathTracker::frames, PathTracker::conditioning): the end
+/// sample's tests run on its frames and Jacobian instead of solving the arm again at the end pose, and
+/// the singular values of its homogenised arm Jacobian (s_min, s_max, from the conditioning kernel's
+/// eigenvalues) prove a sample regular without its own bound where Weyl's inequality allows:
+/// s_i(J_sample) is within ||J_sample - J_end||_F of s_i(J_end) (docs/TRACKING.md "The interpolation check").
+struct TrackedEnd {
+  const KinematicsData* frames = nullptr;  ///< tcp_jacobian of q1 (frames and Jacobian)
+  double s_min = 0.0;
+  double s_max = 0.0;
+};
+
 /// Replays LIN motions as the controller interpolates them. Keeps a reference to the workcell.
 class InterpolationCheck {
  public:
@@ -64,8 +75,8 @@ class InterpolationCheck {
 
   /// The LIN from posture q0 to posture q1 (DH units, both tracked). Without the closed-form arm
   /// (ClosedFormArmIk::supported() false) nothing can be checked and the result is ok with 0 samples.
-  /// frames1: forward_kinematics of q1 where the caller has them (the same result, without computing them).
-  InterpolationResult lin(const JointVector& q0, const JointVector& q1, const KinematicsData* frames1 = nullptr);
+  /// end: q1 as the tracker left it, where the caller has it (nullptr: only q1 is known).
+  InterpolationResult lin(const JointVector& q0, const JointVector& q1, const TrackedEnd* end = nullptr);
   /// The CIRC from q0 through the auxiliary posture's TCP to q1: the TCP on the circle through the three
   /// positions (the same parameter as the angle along it), orientation and E1/E2 as in lin().
   InterpolationResult circ(const JointVector& q0, const JointVector& q_aux, const JointVector& q1);
@@ -81,6 +92,12 @@ class InterpolationCheck {
   InterpolationResult replay(const JointVector& q0, const JointVector& q1, const Path& path);
   Pose spin_free_frames(const JointVector& solved, const JointVector& q);
   InterpolationFault sample(const Pose& X, const JointVector& q_near, const Branch& branch, JointVector& q, int& joint);
+  InterpolationFault end_sample(const Pose& X, const JointVector& q_near, const Branch& branch, const JointVector& q1,
+                                const KinematicsData& frames1, JointVector& q, int& joint);
+  InterpolationFault arm_tests(const JointVector& q, const JointVector& q_near, const ArmJacobian& J_arm,
+                               int& joint) const;
+  // J_arm is provably above the singular threshold by the end's singular values (Weyl).
+  bool regular_by_end(const ArmJacobian& J_arm) const;
   // X0_, branch0_ and end_X_ of a motion from q0 to q1; q0's are the last motion's end's when it ended there.
   void ends(const JointVector& q0, const JointVector& q1, const KinematicsData* frames1);
   // The sample whose frames data_ holds collides (capsule: the deepest); checked only where it may.
@@ -98,6 +115,7 @@ class InterpolationCheck {
   JointVector end_q_ = JointVector::Zero();
   Pose end_X_ = Pose::Identity();
   Branch end_branch_{};
+  const TrackedEnd* end_ = nullptr;  // during lin(): its end, for the samples' tests
 };
 
 }  // namespace millcell

@@ -185,6 +185,9 @@ class PathTracker {
   const Branch& branch() const { return branch_; }
   /// Inverse condition number of the arm at the current posture.
   double inv_cond() const { return w_; }
+  /// The conditioning kernel's state at the current posture: its eigenvalues l_min, l_max of J_h^T J_h
+  /// (the homogenised arm Jacobian), within about 1e-9 relative.
+  const detail::ArmConditioning& conditioning() const { return cond_; }
 
  private:
   // The state a failed target returns to.
