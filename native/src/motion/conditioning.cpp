@@ -55,8 +55,10 @@ inline Rotation jacobi_rotation(double b_pq, double d) {
 }
 
 // B <- G^T B G and V <- V G, G the rotation g in the (p, q) plane; B stays symmetric, so both halves are
-// updated at once, and the 2 x 2 block in closed form.
-inline void rotate(Matrix6d& B, Matrix6d& V, int p, int q, Rotation g) {
+// updated at once, and the 2 x 2 block in closed form. p and q are template arguments so that the loops
+// over the other rows unroll without a test (the same operations, in the same order, as a loop).
+template <int p, int q>
+inline void rotate(Matrix6d& B, Matrix6d& V, Rotation g) {
   const double c = g.c;
   const double s = g.s;
   const double b_pq = B(p, q);
@@ -83,21 +85,36 @@ inline void rotate(Matrix6d& B, Matrix6d& V, int p, int q, Rotation g) {
   }
 }
 
-// One cyclic Jacobi sweep over every pair (p, q) of B, the rotations accumulated in V; true if any
-// rotation was needed (kTol).
+// The pair (p, q) of a cyclic sweep: rotated if the rotation is needed (kTol); true if it was.
+template <int p, int q>
+inline bool sweep_pair(Matrix6d& B, Matrix6d& V) {
+  const double b_pq = B(p, q);
+  const double d = B(q, q) - B(p, p);
+  // shift = min(|b|, b^2 / |d|) > m, without the division.
+  const double m = kTol * std::min(std::abs(B(p, p)), std::abs(B(q, q)));
+  if (!(std::abs(b_pq) > m) || !(b_pq * b_pq > m * std::abs(d))) return false;
+  rotate<p, q>(B, V, jacobi_rotation(b_pq, d));
+  return true;
+}
+
+// One cyclic Jacobi sweep over every pair (p, q) of B in row order, the rotations accumulated in V; true
+// if any rotation was needed (kTol).
 bool jacobi_sweep(Matrix6d& B, Matrix6d& V) {
-  bool rotated = false;
-  for (int p = 0; p < 5; ++p) {
-    for (int q = p + 1; q < 6; ++q) {
-      const double b_pq = B(p, q);
-      const double d = B(q, q) - B(p, p);
-      // shift = min(|b|, b^2 / |d|) > m, without the division.
-      const double m = kTol * std::min(std::abs(B(p, p)), std::abs(B(q, q)));
-      if (!(std::abs(b_pq) > m) || !(b_pq * b_pq > m * std::abs(d))) continue;
-      rotated = true;
-      rotate(B, V, p, q, jacobi_rotation(b_pq, d));
-    }
-  }
+  bool rotated = sweep_pair<0, 1>(B, V);
+  rotated |= sweep_pair<0, 2>(B, V);
+  rotated |= sweep_pair<0, 3>(B, V);
+  rotated |= sweep_pair<0, 4>(B, V);
+  rotated |= sweep_pair<0, 5>(B, V);
+  rotated |= sweep_pair<1, 2>(B, V);
+  rotated |= sweep_pair<1, 3>(B, V);
+  rotated |= sweep_pair<1, 4>(B, V);
+  rotated |= sweep_pair<1, 5>(B, V);
+  rotated |= sweep_pair<2, 3>(B, V);
+  rotated |= sweep_pair<2, 4>(B, V);
+  rotated |= sweep_pair<2, 5>(B, V);
+  rotated |= sweep_pair<3, 4>(B, V);
+  rotated |= sweep_pair<3, 5>(B, V);
+  rotated |= sweep_pair<4, 5>(B, V);
   return rotated;
 }
 
