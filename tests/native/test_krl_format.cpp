@@ -45,6 +45,42 @@ TEST(KrlFormat, FixedPoint) {
   EXPECT_EQ(fixed(1e20, 1), "100000000000000000000.0");
 }
 
+// format_fixed against its definition, on a million values: sign, then std::round(|value| 10^decimals)
+// split at the point (snprintf of the integers); values at ties (x.5 units of the last decimal), near
+// 2^53 and of every magnitude the KRL meets.
+TEST(KrlFormat, FixedPointIsRoundedScaledValue) {
+  auto reference = [](double v, int d) {
+    const double scaled = std::round(std::fabs(v) * std::pow(10.0, d));
+    if (scaled >= 9e15) return std::string("slow");
+    const auto n = static_cast<unsigned long long>(scaled);
+    const auto p = static_cast<unsigned long long>(std::llround(std::pow(10.0, d)));
+    char text[64];
+    const char* sign = n != 0 && v < 0.0 ? "-" : "";
+    if (d == 0) {
+      std::snprintf(text, sizeof text, "%s%llu", sign, n);
+    } else {
+      std::snprintf(text, sizeof text, "%s%llu.%0*llu", sign, n / p, d, n % p);
+    }
+    return std::string(text);
+  };
+  std::mt19937_64 rng(28);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < 1000000; ++i) {
+    const int d = static_cast<int>(rng() % 10);
+    const double magnitude = std::pow(10.0, static_cast<int>(rng() % 13) - 3);
+    double v = unit(rng) * magnitude;
+    if (i % 4 == 0) v = (std::floor(v * std::pow(10.0, d)) + 0.5) / std::pow(10.0, d);  // a tie, or next to one
+    const std::string want = reference(v, d);
+    if (want == "slow") continue;
+    ASSERT_EQ(fixed(v, d), want) << std::hexfloat << v << " " << d;
+  }
+  for (const double v : {9007199254740991.0, 4503599627370495.5, 8999999999999999.0, 0.5, -0.5, 2.5, 1e15 + 0.5}) {
+    if (reference(v, 0) != "slow") {
+      EXPECT_EQ(fixed(v, 0), reference(v, 0)) << v;
+    }
+  }
+}
+
 // Whatever the value, format_fixed writes at most kFixedChars bytes (it once returned what snprintf
 // wanted, and callers copied stack bytes into the KRL); what does not fit comes out in exponent form.
 TEST(KrlFormat, FixedPointNeverOverruns) {
