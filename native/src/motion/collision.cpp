@@ -121,6 +121,19 @@ CollisionChecker::CollisionChecker(const Workcell& wc, CollisionModel model) : w
   double reach = 0.0;
   for (const Capsule& c : model_.capsules) reach = std::max({reach, c.a.norm() + c.radius, c.b.norm() + c.radius});
   lever_ += reach;
+  for (const Capsule& c : model_.capsules) {
+    const std::size_t f = static_cast<std::size_t>(c.link) + 1;
+    auto group =
+        std::find_if(bound_points_.begin(), bound_points_.end(), [f](const FramePoints& g) { return g.frame == f; });
+    if (group == bound_points_.end()) group = bound_points_.insert(bound_points_.end(), FramePoints{f, false, {}});
+    for (const Eigen::Vector3d& p : {c.a, c.b}) {
+      if (p.isZero(0.0)) {
+        group->origin = true;
+      } else if (std::find(group->points.begin(), group->points.end(), p) == group->points.end()) {
+        group->points.push_back(p);
+      }
+    }
+  }
 }
 
 std::string ptp_collision_text(const SweepClearance& c, const CollisionModel& model) {
@@ -183,14 +196,15 @@ double CollisionChecker::clearance_bound(const KinematicsData& data) const {
   // The largest squared distance, one square root: sqrt is correctly rounded, hence monotonic, so this is
   // bit for bit the largest of the distances.
   double moved2 = 0.0;
-  for (const Capsule& c : model_.capsules) {
-    const std::size_t f = static_cast<std::size_t>(c.link) + 1;
-    const Pose& X0 = anchor_frames_[f];
-    const Pose& X1 = data.X_BF[f];
-    // X1 p - X0 p = (R1 - R0) p + (t1 - t0): one product per point (rounding far below kClearMargin)
+  for (const FramePoints& g : bound_points_) {
+    const Pose& X0 = anchor_frames_[g.frame];
+    const Pose& X1 = data.X_BF[g.frame];
+    // X1 p - X0 p = (R1 - R0) p + (t1 - t0): one product per point, each point once (rounding far below
+    // kClearMargin)
     const Eigen::Matrix3d dR = X1.linear() - X0.linear();
     const Eigen::Vector3d dt = X1.translation() - X0.translation();
-    moved2 = std::max({moved2, (dR * c.a + dt).squaredNorm(), (dR * c.b + dt).squaredNorm()});
+    if (g.origin) moved2 = std::max(moved2, dt.squaredNorm());
+    for (const Eigen::Vector3d& p : g.points) moved2 = std::max(moved2, (dR * p + dt).squaredNorm());
   }
   return anchor_distance_ - std::sqrt(moved2) - kClearMargin;
 }

@@ -137,8 +137,16 @@ class CollisionChecker {
   // check_frames computing the distances (and taking the posture as the anchor of later bounds).
   Clearance exact(const KinematicsData& data, std::vector<int>* colliding);
 
+  // The capsules' end points per frame, each point once (clearance_bound): the frame's origin apart.
+  struct FramePoints {
+    std::size_t frame = 0;
+    bool origin = false;
+    std::vector<Eigen::Vector3d> points;
+  };
+
   const Workcell& wc_;
   CollisionModel model_;
+  std::vector<FramePoints> bound_points_;
   Pose X_PB_ = Pose::Identity();  // the part box frame's inverse
   double lever_ = 0.0;
   KinematicsData data_;
