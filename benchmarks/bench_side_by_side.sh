@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Timed script (not in ctest): two builds side by side in one run, interleaved (base, this, base, this,
 # ... ROUNDS times), medians per build: the stage benchmarks (bench_kinematics, bench_tracker's millcell
-# tracker and KDL's NR + pinv_nso solve, bench_post's C++ share per point and LIN formatting) in CPU
-# time, and millcell-post end to end on the benchmark's raster (millcell-make-toolpath raster, default
-# checks on) in CPU seconds (user + system, /usr/bin/time) with its peak memory. On a shared machine
-# compare the ratios of one run, not figures of different runs.
+# tracker and KDL's NR + pinv_nso solve, bench_post's C++ share per point and LIN formatting, bench_clsf's
+# reader) in CPU time, and millcell-post end to end on the benchmark's raster (millcell-make-toolpath raster, default
+# checks on) in CPU seconds (user + system, /usr/bin/time) with its peak memory: the median and the best
+# run of each build, and the median of the rounds' ratios. On a shared machine compare the ratios of one
+# run, not figures of different runs.
 # Usage: benchmarks/bench_side_by_side.sh BASE_BUILD [THIS_BUILD] [ROUNDS] [POINTS]
 set -euo pipefail
 base=${1:?usage: bench_side_by_side.sh BASE_BUILD [THIS_BUILD] [ROUNDS] [POINTS]}
@@ -20,7 +21,7 @@ trap 'rm -rf "$work"' EXIT
 stage() {
   local label=$1 build=$2 prog filter
   for spec in "bench_kinematics:." "bench_tracker:^BM_millcell_tracker/|^BM_kdl_nr_pinv_nso/" \
-    "bench_post:^BM_krl_post_move|^BM_format_lin"; do
+    "bench_post:^BM_krl_post_move|^BM_format_lin" "bench_clsf:^BM_ClsfReader/1000000"; do
     prog=${spec%%:*}
     filter=${spec#*:}
     "$build/bin/$prog" --benchmark_filter="$filter" --benchmark_format=csv 2>/dev/null |
@@ -69,13 +70,20 @@ kdl=$(awk '$1 == "this" && $2 ~ /^BM_kdl_nr_pinv_nso\// { print $4 }' "$work/sta
 echo
 echo "millcell-post on the raster: $motions CL motions, default checks (collision, interpolation replay, axis speeds)"
 echo
-echo "| build | CPU s (median) | points per CPU s | peak RSS MB (max) | / KDL NR + pinv_nso ($(awk -v k="$kdl" 'BEGIN { printf "%.0f", k }') points/s) |"
-echo "|---|---|---|---|---|"
+echo "| build | CPU s (median) | points per CPU s | CPU s (best) | points per CPU s (best) | peak RSS MB (max) | / KDL NR + pinv_nso ($(awk -v k="$kdl" 'BEGIN { printf "%.0f", k }') points/s) |"
+echo "|---|---|---|---|---|---|---|"
 for label in base this; do
   c=$(awk -v l="$label" '$1 == l { print $2 }' "$work/posts" | median)
+  b=$(awk -v l="$label" '$1 == l { print $2 }' "$work/posts" | sort -g | head -1)
   r=$(awk -v l="$label" '$1 == l { print $3 }' "$work/posts" | sort -g | tail -1)
-  awk -v l="$label" -v n="$motions" -v c="$c" -v r="$r" -v k="$kdl" \
-    'BEGIN { printf "| %s | %.2f | %.0f | %.1f | %.1fx |\n", l, c, n / c, r, n / c / k }'
+  awk -v l="$label" -v n="$motions" -v c="$c" -v b="$b" -v r="$r" -v k="$kdl" \
+    'BEGIN { printf "| %s | %.2f | %.0f | %.2f | %.0f | %.1f | %.1fx |\n", l, c, n / c, b, n / b, r, n / c / k }'
 done
+# The ratio of each round's pair (this / base): the machine's drifts between rounds cancel.
+echo
+echo "this / base per round: $(paste -d' ' <(awk '$1 == "base" { print $2 }' "$work/posts") \
+  <(awk '$1 == "this" { print $2 }' "$work/posts") | awk '{ printf "%.2f ", $2 / $1 }'); median \
+  $(paste -d' ' <(awk '$1 == "base" { print $2 }' "$work/posts") <(awk '$1 == "this" { print $2 }' "$work/posts") |
+  awk '{ print $2 / $1 }' | median | awk '{ printf "%.2f", $1 }')"
 echo
 echo "CPU s per round (base this ...): $(awk '{ printf "%s %.2f  ", $1, $2 }' "$work/posts")"
