@@ -86,7 +86,7 @@ InterpolationFault InterpolationCheck::end_sample(const Pose& X, const JointVect
 bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm) const {
   if (end_ == nullptr || !(end_->s_max > 0.0)) return false;
   ArmJacobian D = J_arm - arm_jacobian(*end_->frames);
-  D.topRows<3>() /= wc_.characteristic_length();
+  D.topRows<3>() *= 1.0 / wc_.characteristic_length();  // a bound: the product's rounding is in the margin
   // |s_i(J) - s_i(J_end)| <= ||J - J_end||_2 <= ||D||_F; the margins cover the kernel's 1e-9 and rounding.
   const double delta = D.norm() * (1.0 + 1e-9) + 1e-300;
   const double s_min = end_->s_min * (1.0 - 1e-8) - delta;
