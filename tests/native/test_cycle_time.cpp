@@ -198,6 +198,16 @@ TEST(CycleTime, OrientationLedLinIsSlowedByTheOrientationVelocity) {
   EXPECT_EQ(CycleTimeEstimator::message(t.turns[0], limits.orientation),
             "CLSF line 5078: the CLSF turns the tool axis 5.8 deg over 0.050 mm: at $VEL.ORI1/$VEL.ORI2 150 deg/s "
             "the controller slows the TCP to 0.0013 m/s there (-70 % of $VEL.CP 0.004 m/s; 1 motion)");
+  // A LIN whose frame turns while its tool axis hardly does (the tracker's spin): the message says so,
+  // with the CLSF's own turn of the axis beside it.
+  CycleTimeEstimator spin(limits);
+  spin.lin(24, axes(0, 0, 0), to, 0.005, v, MotionUse::kCut, LinTurn{1.2, 0.4, 0.01});
+  const CycleTime s = spin.estimate();
+  ASSERT_EQ(s.turns.size(), 1u);
+  EXPECT_EQ(CycleTimeEstimator::message(s.turns[0], limits.orientation),
+            "CLSF line 24: the tool frame turns 1.2 deg, mostly about the tool axis (the tracker's spin; the CLSF "
+            "turns the axis 0.0 deg) over 0.005 mm: at $VEL.ORI1/$VEL.ORI2 150 deg/s the controller slows the TCP "
+            "to 0.0006 m/s there (-85 % of $VEL.CP 0.004 m/s; 1 motion)");
   // Measured at $VEL.CP alone (the rule before) A6 would need 11 deg in 0.012 s: 917 deg/s, 1.52 x.
   EXPECT_GT(11.0 / (0.05 / (1000.0 * v)), limits.velocity[kA6]);
   // The same LIN with no turn is not slowed.

@@ -220,12 +220,14 @@ void CycleTimeEstimator::turn_flag(long cl_line, const LinTurn& turn, double pat
   if (open_turn_.motions == 0) open_turn_ = TurnFlag{cl_line, cl_line};
   if (turn_line_.first_line != cl_line) turn_line_ = TurnFlag{cl_line, cl_line};
   turn_line_.tool_axis += turn.tool_axis;
+  turn_line_.frame_turn += std::max(turn.swivel, turn.rotation);
   turn_line_.path_mm += path_mm;
   open_turn_.last_line = cl_line;
   ++open_turn_.motions;
   if (scale < open_turn_.scale || worst_turn_line_ == cl_line) {
     open_turn_.scale = std::min(open_turn_.scale, scale);
     open_turn_.tool_axis = turn_line_.tool_axis;
+    open_turn_.frame_turn = turn_line_.frame_turn;
     open_turn_.path_mm = turn_line_.path_mm;
     open_turn_.programmed = velocity;
     worst_turn_line_ = cl_line;
@@ -281,10 +283,17 @@ std::string CycleTimeEstimator::message(const TurnFlag& f, double orientation_ve
                                 ? "CLSF line " + std::to_string(f.first_line)
                                 : "CLSF lines " + std::to_string(f.first_line) + "-" + std::to_string(f.last_line);
   const long percent = std::lround(100.0 * (1.0 - f.scale));
-  return range + ": the CLSF turns the tool axis " + fixed(f.tool_axis, 1) + " deg over " + fixed(f.path_mm, 3) +
-         " mm: at $VEL.ORI1/$VEL.ORI2 " + fixed(orientation_velocity, 0) + " deg/s the controller slows the TCP to " +
-         fixed(f.programmed * f.scale, 4) + " m/s there (-" + std::to_string(percent) + " % of $VEL.CP " +
-         fixed(f.programmed, 3) + " m/s; " + std::to_string(f.motions) + " motion" + (f.motions == 1 ? "" : "s") + ")";
+  // Where the frame turns more than twice as far as the tool axis, the turn is mostly about the axis:
+  // the tracker's free spin, not the CLSF's (the CLSF's own turn beside it).
+  const std::string what = f.frame_turn > 2.0 * f.tool_axis
+                               ? "the tool frame turns " + fixed(f.frame_turn, 1) +
+                                     " deg, mostly about the tool axis (the tracker's spin; the CLSF turns the axis " +
+                                     fixed(f.tool_axis, 1) + " deg)"
+                               : "the CLSF turns the tool axis " + fixed(f.tool_axis, 1) + " deg";
+  return range + ": " + what + " over " + fixed(f.path_mm, 3) + " mm: at $VEL.ORI1/$VEL.ORI2 " +
+         fixed(orientation_velocity, 0) + " deg/s the controller slows the TCP to " + fixed(f.programmed * f.scale, 4) +
+         " m/s there (-" + std::to_string(percent) + " % of $VEL.CP " + fixed(f.programmed, 3) + " m/s; " +
+         std::to_string(f.motions) + " motion" + (f.motions == 1 ? "" : "s") + ")";
 }
 
 }  // namespace millcell

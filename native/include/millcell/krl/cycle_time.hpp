@@ -83,6 +83,7 @@ struct SpeedFlag {
 struct TurnFlag {
   long first_line = 0, last_line = 0;
   double tool_axis = 0.0;   ///< the worst motion's turn of the tool axis [deg]
+  double frame_turn = 0.0;  ///< ... its frame's turn as KSS times it, max(swivel, rotation) [deg]
   double path_mm = 0.0;     ///< its path length
   double programmed = 0.0;  ///< its programmed $VEL.CP [m/s]
   double scale = 1.0;       ///< the lowest fraction of $VEL.CP the orientation velocity leaves in the range
