@@ -29,6 +29,16 @@ struct GreatCircle {
 // multiple of 2 pi is 0, a tie going to the even one), as between neighbouring samples.
 double remainder_2pi(double x) { return std::abs(x) <= kPi ? x : std::remainder(x, 2.0 * kPi); }
 
+// The controller turns each arm axis continuously: q's A1..A6 on the turn nearest q_near's, limits or not.
+void nearest_turns(JointVector& q, const JointVector& q_near) {
+  for (int j = kA1; j <= kA6; ++j) q[j] = q_near[j] + remainder_2pi(q[j] - q_near[j]);
+}
+
+// The arm's TCP pose X_q is the sample's X: else the closed form found no solution on the branch.
+bool reaches(const Pose& X_q, const Pose& X) {
+  return (X_q.translation() - X.translation()).norm() <= 1e-6 && X_q.linear().isApprox(X.linear(), 1e-9);
+}
+
 }  // namespace
 
 const char* to_string(InterpolationFault fault) {
@@ -49,22 +59,18 @@ InterpolationCheck::InterpolationCheck(const Workcell& wc, const TrackerOptions&
 
 // The arm at TCP frame X with E2/E1 from q_near (already interpolated), continuous from q_near.
 InterpolationFault InterpolationCheck::sample(const Pose& X, const JointVector& q_near, const Branch& branch,
-                                              JointVector& q, int& joint) {
+                                              const TrackedEnd* end, JointVector& q, int& joint) {
   const ArmIkResult arm = ik_.solve(X, q_near[kTable], q_near[kTrack], q_near);
   q = arm.q;
   if (!arm.ok()) return InterpolationFault::kUnreachable;
   q[kSpin] = q_near[kSpin];
-  // The controller turns each axis continuously: the turn nearest the previous sample, limits or not.
-  for (int j = kA1; j <= kA6; ++j) q[j] = q_near[j] + remainder_2pi(q[j] - q_near[j]);
-  const Pose& X_q = spin_free_frames(arm.q, q);
-  if ((X_q.translation() - X.translation()).norm() > 1e-6 || !X_q.linear().isApprox(X.linear(), 1e-9)) {
-    return InterpolationFault::kUnreachable;  // the closed form found no solution on this branch
-  }
+  nearest_turns(q, q_near);
+  if (!reaches(spin_free_frames(arm.q, q), X)) return InterpolationFault::kUnreachable;
   if (branch_of(data_) != branch) return InterpolationFault::kFlip;
   // data_ holds q's frames with the spin at 0: only the TCP frame differs with q's spin.
   forward_kinematics_from(wc_, data_, q, kSpin);
   jacobian_of_frames(wc_, data_);
-  return arm_tests(q, q_near, arm_jacobian(data_), joint);
+  return arm_tests(q, q_near, arm_jacobian(data_), end, joint);
 }
 
 // The last sample (s = 1) of a LIN to the tracked posture q1: the closed form at the end pose is q1 on
@@ -72,32 +78,30 @@ InterpolationFault InterpolationCheck::sample(const Pose& X, const JointVector& 
 // run on q1's own frames and Jacobian instead of solving the arm again (docs/TRACKING.md "The
 // interpolation check"). X is the sample's pose (the slerp at s = 1, q1's TCP pose up to rounding).
 InterpolationFault InterpolationCheck::end_sample(const Pose& X, const JointVector& q_near, const Branch& branch,
-                                                  const JointVector& q1, const KinematicsData& frames1, JointVector& q,
+                                                  const JointVector& q1, const TrackedEnd& end, JointVector& q,
                                                   int& joint) {
-  if ((end_X_.translation() - X.translation()).norm() > 1e-6 || !end_X_.linear().isApprox(X.linear(), 1e-9)) {
-    return InterpolationFault::kUnreachable;
-  }
+  if (!reaches(end_X_, X)) return InterpolationFault::kUnreachable;
   if (end_branch_ != branch) return InterpolationFault::kFlip;
   q = q1;
-  for (int j = kA1; j <= kA6; ++j) q[j] = q_near[j] + remainder_2pi(q1[j] - q_near[j]);
-  return arm_tests(q, q_near, arm_jacobian(frames1), joint);
+  nearest_turns(q, q_near);
+  return arm_tests(q, q_near, arm_jacobian(*end.frames), &end, joint);
 }
 
-bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm) const {
-  if (end_ == nullptr || !(end_->s_max > 0.0)) return false;
-  ArmJacobian D = J_arm - arm_jacobian(*end_->frames);
+bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm, const TrackedEnd* end) const {
+  if (end == nullptr || !(end->s_max > 0.0)) return false;
+  ArmJacobian D = J_arm - arm_jacobian(*end->frames);
   D.topRows<3>() *= 1.0 / wc_.characteristic_length();  // a bound: the product's rounding is in the margin
   // |s_i(J) - s_i(J_end)| <= ||J - J_end||_2 <= ||D||_F; the margins cover the kernel's 1e-9 and rounding.
   const double delta = D.norm() * (1.0 + 1e-9) + 1e-300;
-  const double s_min = end_->s_min * (1.0 - 1e-8) - delta;
-  const double s_max = end_->s_max * (1.0 + 1e-8) + delta;
+  const double s_min = end->s_min * (1.0 - 1e-8) - delta;
+  const double s_max = end->s_max * (1.0 + 1e-8) + delta;
   return s_min >= tracker_.singular_threshold * s_max;
 }
 
 // The tests of an arm posture q at a sample after q_near: A1..A6 limits, no jump, not singular (J_arm:
 // proven by the end's singular values, else by the bound or the exact value).
 InterpolationFault InterpolationCheck::arm_tests(const JointVector& q, const JointVector& q_near,
-                                                 const ArmJacobian& J_arm, int& joint) const {
+                                                 const ArmJacobian& J_arm, const TrackedEnd* end, int& joint) const {
   double worst = 0.0;
   for (int j = kA1; j <= kA6; ++j) {
     const double over = std::max(wc_.lower()[j] - q[j], q[j] - wc_.upper()[j]);
@@ -113,7 +117,7 @@ InterpolationFault InterpolationCheck::arm_tests(const JointVector& q, const Joi
     return InterpolationFault::kFlip;
   }
   joint = -1;
-  if (!regular_by_end(J_arm) &&
+  if (!regular_by_end(J_arm, end) &&
       !inverse_condition_at_least(J_arm, wc_.characteristic_length(), tracker_.singular_threshold)) {
     return InterpolationFault::kSingular;
   }
@@ -196,11 +200,9 @@ bool InterpolationCheck::collides(int& capsule) {
 
 InterpolationResult InterpolationCheck::lin(const JointVector& q0, const JointVector& q1, const TrackedEnd* end) {
   if (!ik_.supported()) return {};
+  if (end != nullptr && end->frames == nullptr) end = nullptr;
   ends(q0, q1, end != nullptr ? end->frames : nullptr);
-  end_ = end != nullptr && end->frames != nullptr ? end : nullptr;
-  const InterpolationResult out = replay(q0, q1, Path(X0_.translation(), end_X_.translation()));
-  end_ = nullptr;
-  return out;
+  return replay(q0, q1, Path(X0_.translation(), end_X_.translation()), end);
 }
 
 InterpolationResult InterpolationCheck::circ(const JointVector& q0, const JointVector& q_aux, const JointVector& q1) {
@@ -213,10 +215,11 @@ InterpolationResult InterpolationCheck::circ(const JointVector& q0, const JointV
     out.fault = InterpolationFault::kOffPath;  // no circle: the controller refuses such a CIRC
     return out;
   }
-  return replay(q0, q1, path);
+  return replay(q0, q1, path, nullptr);
 }
 
-InterpolationResult InterpolationCheck::replay(const JointVector& q0, const JointVector& q1, const Path& path) {
+InterpolationResult InterpolationCheck::replay(const JointVector& q0, const JointVector& q1, const Path& path,
+                                               const TrackedEnd* end) {
   InterpolationResult out;
   const Pose& X0 = X0_;
   const Branch branch = branch0_;
@@ -241,8 +244,8 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
     near[kTable] = q0[kTable] + s * (q1[kTable] - q0[kTable]);
     near[kTrack] = q0[kTrack] + s * (q1[kTrack] - q0[kTrack]);
     ++out.samples;
-    out.fault = i == n && end_ != nullptr ? end_sample(X, near, branch, q1, *end_->frames, q, out.joint)
-                                          : sample(X, near, branch, q, out.joint);
+    out.fault = i == n && end != nullptr ? end_sample(X, near, branch, q1, *end, q, out.joint)
+                                         : sample(X, near, branch, end, q, out.joint);
     if (out.fault == InterpolationFault::kNone) {
       const double dev = std::acos(std::clamp(X.linear().col(2).dot(axis_path.at(s)), -1.0, 1.0));
       out.axis_deviation = std::max(out.axis_deviation, dev);
@@ -258,8 +261,8 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
     prev = q;
   }
   // The controller ends where the tracker does: every arm axis on the same turn.
-  const double end = (q - q1).segment<kNumArmJoints>(kFirstArmJoint).cwiseAbs().maxCoeff(&out.joint);
-  if (end > 1e-4) {
+  const double off_end = (q - q1).segment<kNumArmJoints>(kFirstArmJoint).cwiseAbs().maxCoeff(&out.joint);
+  if (off_end > 1e-4) {
     out.joint += kFirstArmJoint;
     out.fault = InterpolationFault::kFlip;
     out.s = 1.0;

@@ -89,15 +89,17 @@ class InterpolationCheck {
  private:
   // The TCP position at s: the straight line (aux == nullptr) or the circle through aux.
   struct Path;
-  InterpolationResult replay(const JointVector& q0, const JointVector& q1, const Path& path);
+  // end: lin()'s, for the samples' tests (nullptr: a CIRC, or q1 alone).
+  InterpolationResult replay(const JointVector& q0, const JointVector& q1, const Path& path, const TrackedEnd* end);
   Pose spin_free_frames(const JointVector& solved, const JointVector& q);
-  InterpolationFault sample(const Pose& X, const JointVector& q_near, const Branch& branch, JointVector& q, int& joint);
+  InterpolationFault sample(const Pose& X, const JointVector& q_near, const Branch& branch, const TrackedEnd* end,
+                            JointVector& q, int& joint);
   InterpolationFault end_sample(const Pose& X, const JointVector& q_near, const Branch& branch, const JointVector& q1,
-                                const KinematicsData& frames1, JointVector& q, int& joint);
+                                const TrackedEnd& end, JointVector& q, int& joint);
   InterpolationFault arm_tests(const JointVector& q, const JointVector& q_near, const ArmJacobian& J_arm,
-                               int& joint) const;
+                               const TrackedEnd* end, int& joint) const;
   // J_arm is provably above the singular threshold by the end's singular values (Weyl).
-  bool regular_by_end(const ArmJacobian& J_arm) const;
+  bool regular_by_end(const ArmJacobian& J_arm, const TrackedEnd* end) const;
   // X0_, branch0_ and end_X_ of a motion from q0 to q1; q0's are the last motion's end's when it ended there.
   void ends(const JointVector& q0, const JointVector& q1, const KinematicsData* frames1);
   // The sample whose frames data_ holds collides (capsule: the deepest); checked only where it may.
@@ -115,7 +117,6 @@ class InterpolationCheck {
   JointVector end_q_ = JointVector::Zero();
   Pose end_X_ = Pose::Identity();
   Branch end_branch_{};
-  const TrackedEnd* end_ = nullptr;  // during lin(): its end, for the samples' tests
 };
 
 }  // namespace millcell
