@@ -2,8 +2,8 @@
 # Timed script (not in ctest): two builds side by side in one run, interleaved (base, this, base, this,
 # ... ROUNDS times), medians per build: the stage benchmarks (bench_kinematics, bench_tracker's millcell
 # tracker and KDL's NR + pinv_nso solve, bench_post's C++ share per point and LIN formatting, bench_clsf's
-# reader) in CPU time, and millcell-post end to end on the benchmark's raster (millcell-make-toolpath raster, default
-# checks on) in CPU seconds (user + system, /usr/bin/time) with its peak memory: the median and the best
+# reader) in CPU time, and millcell-post end to end on the benchmark's raster (millcell-make-toolpath
+# raster, default checks on) in CPU seconds (user + system, /usr/bin/time) with its peak memory: the median and the best
 # run of each build, and the median of the rounds' ratios. On a shared machine compare the ratios of one
 # run, not figures of different runs.
 # Usage: benchmarks/bench_side_by_side.sh BASE_BUILD [THIS_BUILD] [ROUNDS] [POINTS]
@@ -81,9 +81,9 @@ for label in base this; do
 done
 # The ratio of each round's pair (this / base): the machine's drifts between rounds cancel.
 echo
-echo "this / base per round: $(paste -d' ' <(awk '$1 == "base" { print $2 }' "$work/posts") \
-  <(awk '$1 == "this" { print $2 }' "$work/posts") | awk '{ printf "%.2f ", $2 / $1 }'); median \
-  $(paste -d' ' <(awk '$1 == "base" { print $2 }' "$work/posts") <(awk '$1 == "this" { print $2 }' "$work/posts") |
-  awk '{ print $2 / $1 }' | median | awk '{ printf "%.2f", $1 }')"
+paste -d' ' <(awk '$1 == "base" { print $2 }' "$work/posts") <(awk '$1 == "this" { print $2 }' "$work/posts") |
+  awk '{ print $2 / $1 }' >"$work/ratios"
+echo "this / base per round: $(awk '{ printf "%.2f ", $1 }' "$work/ratios"); median \
+  $(median <"$work/ratios" | awk '{ printf "%.2f", $1 }')"
 echo
 echo "CPU s per round (base this ...): $(awk '{ printf "%s %.2f  ", $1, $2 }' "$work/posts")"
