@@ -233,3 +233,32 @@ TEST(InterpolationCheck, TheTrackedEndChangesNoResult) {
   }
   EXPECT_NE(std::count(faults.begin(), faults.end(), InterpolationFault::kNone), 4);
 }
+
+// The largest deviation is acos of the smallest cosine: acos decreases (checked here on the doubles
+// below 1, where the samples' cosines lie), and only cosines below cos(tolerance) need their own acos.
+TEST(InterpolationCheck, TheToolAxisDeviationIsDecidedAtTheTolerance) {
+  double c = 1.0;
+  double last = std::acos(c);
+  for (int i = 0; i < 200000; ++i) {
+    c = std::nextafter(c, 0.0) - (i % 7) * 1e-13;
+    const double a = std::acos(c);
+    ASSERT_GE(a, last) << "acos increases at c = " << c;
+    last = a;
+  }
+  // A5 and A6 turning together: the tool axis leaves the great circle between its ends.
+  const JointVector q0 = home_with({{kA5, -100.0}});
+  const JointVector q1 = home_with({{kA5, -95.0}, {kA4, 5.0}, {kA6, 85.0}});
+  InterpolationOptions lenient;
+  lenient.axis_tolerance = 0.5;
+  const double d = InterpolationCheck(cell(), TrackerOptions{}, lenient).lin(q0, q1).axis_deviation;
+  ASSERT_GT(d, 1e-5) << to_string(InterpolationCheck(cell(), TrackerOptions{}, lenient).lin(q0, q1).fault);
+  for (const double f : {1.0 - 1e-6, 1.0 + 1e-6}) {
+    InterpolationOptions o;
+    o.axis_tolerance = f * d;
+    const InterpolationResult r = InterpolationCheck(cell(), TrackerOptions{}, o).lin(q0, q1);
+    EXPECT_EQ(r.fault, f < 1.0 ? InterpolationFault::kOffPath : InterpolationFault::kNone) << f;
+    if (f > 1.0) {
+      EXPECT_EQ(r.axis_deviation, d);
+    }
+  }
+}

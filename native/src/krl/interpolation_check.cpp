@@ -55,7 +55,12 @@ const char* to_string(InterpolationFault fault) {
 }
 
 InterpolationCheck::InterpolationCheck(const Workcell& wc, const TrackerOptions& tracker, InterpolationOptions options)
-    : wc_(wc), tracker_(tracker), opt_(options), ik_(wc) {}
+    : wc_(wc), tracker_(tracker), opt_(options), ik_(wc) {
+  // For c >= cos(tol) + 1e-12, acos(c) is below tol by at least 1e-12 / sin(tol), far more than the
+  // rounding of cos and acos, for tol in (1e-6, pi / 2); outside that range every sample's acos is taken.
+  const double tol = opt_.axis_tolerance;
+  cos_clear_ = tol > 1e-6 && tol < kPi / 2.0 ? std::cos(tol) + 1e-12 : 2.0;
+}
 
 // The arm at TCP frame X with E2/E1 from q_near (already interpolated), continuous from q_near.
 InterpolationFault InterpolationCheck::sample(const Pose& X, const JointVector& q_near, const Branch& branch,
@@ -233,6 +238,10 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
                 std::abs(turn.angle()) / opt_.sample_angle, std::abs(q1[kTable] - q0[kTable]) / opt_.sample_angle,
                 arm_turn / opt_.sample_angle, 2.0});
   const int n = clamped_ceil(need - 1e-9, 1, opt_.max_samples);
+  // The tool axis' deviation acos(c) from the cosines c of the samples that get that far: the largest
+  // is acos of the smallest c (acos decreases), and a sample needs its own acos only below cos_clear_.
+  double c_min = 2.0;
+  const auto deviation = [&c_min] { return c_min <= 1.0 ? std::acos(c_min) : 0.0; };
   JointVector prev = q0;
   JointVector q = q0;
   for (int i = 1; i <= n; ++i) {
@@ -247,19 +256,21 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
     out.fault = i == n && end != nullptr ? end_sample(X, near, branch, q1, *end, q, out.joint)
                                          : sample(X, near, branch, end, q, out.joint);
     if (out.fault == InterpolationFault::kNone) {
-      const double dev = std::acos(std::clamp(X.linear().col(2).dot(axis_path.at(s)), -1.0, 1.0));
-      out.axis_deviation = std::max(out.axis_deviation, dev);
-      if (dev > opt_.axis_tolerance) out.fault = InterpolationFault::kOffPath;
+      const double c = std::clamp(X.linear().col(2).dot(axis_path.at(s)), -1.0, 1.0);
+      c_min = std::min(c_min, c);
+      if (c < cos_clear_ && std::acos(c) > opt_.axis_tolerance) out.fault = InterpolationFault::kOffPath;
     }
     if (out.fault == InterpolationFault::kNone && collision_ != nullptr && i < n && collides(out.capsule)) {
       out.fault = InterpolationFault::kCollision;
     }
     if (out.fault != InterpolationFault::kNone) {
       out.s = s;
+      out.axis_deviation = deviation();
       return out;
     }
     prev = q;
   }
+  out.axis_deviation = deviation();
   // The controller ends where the tracker does: every arm axis on the same turn.
   const double off_end = (q - q1).segment<kNumArmJoints>(kFirstArmJoint).cwiseAbs().maxCoeff(&out.joint);
   if (off_end > 1e-4) {
