@@ -1,5 +1,6 @@
 // The controller's time of a cutting LIN (motion_time.hpp): the swing-twist split and the lower bound.
 #include <cmath>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -50,4 +51,28 @@ TEST(MotionTime, BoundNeverExceedsTheControllersTime) {
   EXPECT_DOUBLE_EQ(cutting_seconds(100.0, 4.0, z0, z1, 150.0), 25.0);
   EXPECT_DOUBLE_EQ(cutting_seconds(0.05, 4.0, z0, z1, 150.0), bound);
   EXPECT_EQ(cutting_seconds(0.0, 4.0, z0, z1, 150.0), 0.0);  // a turn at one point: no criterion
+}
+
+// The feed's time wins without the bound where a cheap overestimate of the bound is shorter: the result
+// is the longer of the two bit for bit, on turns from 0 to 120 deg and times on both sides of the bound,
+// nearly equal ones included.
+TEST(MotionTime, CuttingSecondsIsTheLongerBitForBit) {
+  std::srand(7);
+  const auto uniform = [] { return std::rand() / (RAND_MAX + 1.0); };
+  int feed_led = 0;
+  int turn_led = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Eigen::Vector3d z0 = Eigen::Vector3d(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalized();
+    const Eigen::Vector3d n = z0.cross(Eigen::Vector3d(uniform(), uniform(), uniform())).normalized();
+    const double deg = i % 4 == 0 ? 120.0 * uniform() : std::pow(10.0, -9.0 + 9.0 * uniform());
+    const Eigen::Vector3d z1 = about(n, deg) * z0;
+    const double bound = orientation_seconds_bound(z0, z1, 150.0);
+    const double path = std::pow(10.0, -5.9 + 6.0 * uniform());
+    const double feed = i % 3 == 0 && bound > 0.0 ? path / (bound * (1.0 + (uniform() - 0.5) * 1e-6)) : 100.0;
+    const double want = path >= 1e-6 ? std::max(path / feed, bound) : 0.0;
+    ASSERT_EQ(cutting_seconds(path, feed, z0, z1, 150.0), want) << deg << " deg, " << path << " mm";
+    (want == path / feed ? feed_led : turn_led) += 1;
+  }
+  EXPECT_GT(feed_led, 10000);
+  EXPECT_GT(turn_led, 10000);
 }

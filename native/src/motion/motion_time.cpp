@@ -31,7 +31,16 @@ double orientation_seconds_bound(const Eigen::Vector3d& z0, const Eigen::Vector3
 double cutting_seconds(double path_mm, double feed_mm_s, const Eigen::Vector3d& z0, const Eigen::Vector3d& z1,
                        double ori_deg_s) {
   if (!(path_mm >= kMinTipMove)) return 0.0;  // the tip at rest: no feed to keep, no speed criterion
-  return std::max(path_mm / feed_mm_s, orientation_seconds_bound(z0, z1, ori_deg_s));
+  const double feed_s = path_mm / feed_mm_s;
+  // The bound is at most phi / ori_deg_s (2 acos(sqrt(cos(phi / 2))) <= phi), and phi <= tan(phi) =
+  // |z0 x z1| / (z0 . z1) below 90 deg: where that, with margins for the bound's rounding (near 0 its
+  // acos may add 5e-8 rad), is shorter than the feed's time, the feed's time is the longer one.
+  const double dot = z0.dot(z1);
+  if (dot > 0.0 && ori_deg_s > 0.0) {
+    const double phi_max = z0.cross(z1).norm() / dot * (1.0 + 1e-9) + 1e-7;
+    if (deg_from_rad(phi_max) / ori_deg_s * (1.0 + 1e-9) < feed_s) return feed_s;
+  }
+  return std::max(feed_s, orientation_seconds_bound(z0, z1, ori_deg_s));
 }
 
 }  // namespace millcell
