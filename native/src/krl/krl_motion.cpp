@@ -26,6 +26,12 @@ double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / kPi;
 }
 
+// angle_deg(a, b) > deg: without the atan2 where deg is beyond 90 and a . b > 0 (atan2(y, x > 0) < pi / 2).
+bool turns_beyond(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double deg) {
+  if (deg > 90.0 + 1e-6 && a.dot(b) > 0.0) return false;
+  return angle_deg(a, b) > deg;
+}
+
 void check_coordinate(const char* field, double value, const char* unit) {
   // In range (every written value): no string views of the names to build (eight per motion).
   if (value >= -kMaxCoordinate && value <= kMaxCoordinate) return;
@@ -85,8 +91,8 @@ void KrlProgram::release(const Held* next, bool path_goes_on) {
   held_.active = false;
   if (spline_) {
     const bool reversal =
-        next != nullptr && angle_deg(xyz(m.end) - (m.circ ? xyz(m.aux) : last_xyz_),
-                                     xyz(next->circ ? next->aux : next->end) - xyz(m.end)) > options_.reversal_angle;
+        next != nullptr && turns_beyond(xyz(m.end) - (m.circ ? xyz(m.aux) : last_xyz_),
+                                        xyz(next->circ ? next->aux : next->end) - xyz(m.end), options_.reversal_angle);
     write_held_spline(m, next, reversal);
     if (reversal) {
       end_spline(false);
@@ -109,7 +115,7 @@ void KrlProgram::write_held(const Held& m, const Held* next, bool stop_follows) 
   if (m.velocity > 0.0) velocity(m.velocity);
   const Eigen::Vector3d in = xyz(m.end) - (m.circ ? xyz(m.aux) : last_xyz_);
   const bool reversal = next != nullptr && has_xyz_ &&
-                        angle_deg(in, xyz(next->circ ? next->aux : next->end) - xyz(m.end)) > options_.reversal_angle;
+                        turns_beyond(in, xyz(next->circ ? next->aux : next->end) - xyz(m.end), options_.reversal_angle);
   if (reversal) ++exact_stops_;
   const bool exact = reversal || (next == nullptr && stop_follows);
   char buffer[2 * kMotionChars];
