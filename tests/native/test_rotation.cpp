@@ -1,5 +1,9 @@
 // KUKA A, B, C <-> rotation matrices (KRL.md), gimbal lock included.
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -7,6 +11,7 @@
 
 using millcell::abc_from_rotation;
 using millcell::kPi;
+using millcell::remainder_2pi;
 using millcell::rotation_from_abc;
 
 namespace {
@@ -67,3 +72,20 @@ TEST(Rotation, AnglesInHalfOpenRange) {
 }
 
 }  // namespace
+
+// remainder_2pi is std::remainder(x, 2 pi) bit for bit: at and beside +-pi, +-2 pi, 0 and -0, and on
+// random angles of a few turns.
+TEST(Rotation, Remainder2PiIsStdRemainder) {
+  std::vector<double> xs = {0.0, -0.0, 1e-300, kPi, -kPi, 2.0 * kPi, -2.0 * kPi, 3.0 * kPi, 1e9};
+  for (const double x : {kPi, -kPi, 2.0 * kPi, -2.0 * kPi}) {
+    xs.push_back(std::nextafter(x, 0.0));
+    xs.push_back(std::nextafter(x, 2.0 * x));
+  }
+  std::srand(3);
+  for (int i = 0; i < 100000; ++i) xs.push_back((std::rand() / (RAND_MAX + 1.0) - 0.5) * 8.0 * kPi);
+  for (const double x : xs) {
+    const double want = std::remainder(x, 2.0 * kPi);
+    const double got = remainder_2pi(x);
+    ASSERT_EQ(std::memcmp(&want, &got, sizeof want), 0) << x;
+  }
+}

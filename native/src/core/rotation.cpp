@@ -7,7 +7,7 @@ namespace {
 
 // Maps an angle into (-pi, pi].
 double wrap_pi(double angle) {
-  double wrapped = std::remainder(angle, 2.0 * kPi);
+  double wrapped = remainder_2pi(angle);
   if (wrapped <= -kPi) wrapped += 2.0 * kPi;
   return wrapped + 0.0;  // + 0.0 turns -0 into 0
 }

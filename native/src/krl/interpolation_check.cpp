@@ -25,10 +25,6 @@ struct GreatCircle {
   }
 };
 
-// std::remainder(x, 2 pi), bit for bit, without the call where it is x itself (|x| <= pi: the nearest
-// multiple of 2 pi is 0, a tie going to the even one), as between neighbouring samples.
-double remainder_2pi(double x) { return std::abs(x) <= kPi ? x : std::remainder(x, 2.0 * kPi); }
-
 // The controller turns each arm axis continuously: q's A1..A6 on the turn nearest q_near's, limits or not.
 void nearest_turns(JointVector& q, const JointVector& q_near) {
   for (int j = kA1; j <= kA6; ++j) q[j] = q_near[j] + remainder_2pi(q[j] - q_near[j]);

@@ -125,7 +125,7 @@ void PathTracker::criteria(JointVector& h, double pull) {
   for (int j = 0; j < kNumJoints; ++j) {
     const double d = q_[j] - q_ref_[j];
     const double gain = j <= kTrack ? pull * opt_.H_lim[j] : opt_.H_lim[j];  // table, track: per path length
-    h[j] = -gain * (wrap_[j] ? std::remainder(d, 2.0 * kPi) : d);
+    h[j] = -gain * (wrap_[j] ? remainder_2pi(d) : d);
     const double zone = zone_[j];
     if (zone > 0.0) {
       const double d_lo = q_[j] - wc_.lower()[j];

@@ -24,6 +24,8 @@
 // rate), reference point at the TCP, expressed in B (as Orocos KDL's ChainJntToJacSolver).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -47,5 +49,8 @@ using Pose = Eigen::Isometry3d;                               ///< rigid transfo
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double deg_from_rad(double rad) { return rad * (180.0 / kPi); }
 inline constexpr double rad_from_deg(double deg) { return deg * (kPi / 180.0); }
+/// std::remainder(x, 2 pi), bit for bit, without the call where that is x itself (|x| <= pi: the nearest
+/// multiple of 2 pi is 0, a tie going to the even one).
+inline double remainder_2pi(double x) { return std::abs(x) <= kPi ? x : std::remainder(x, 2.0 * kPi); }
 
 }  // namespace millcell
