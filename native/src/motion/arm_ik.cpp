@@ -14,8 +14,13 @@ constexpr double kTwoPi = 2.0 * kPi;
 
 bool near_value(double a, double b) { return std::abs(a - b) < 1e-9; }
 
-// v + 2 pi k nearest `to` (a revolute joint's turn).
-double nearest_turn(double v, double to) { return v + kTwoPi * std::round((to - v) / kTwoPi); }
+// v + 2 pi k nearest `to` (a revolute joint's turn). Within 3 rad k is +-0 (the quotient is below 1/2),
+// and v + 2 pi (+-0) is v plus a zero of the difference's sign: bit for bit without the round().
+double nearest_turn(double v, double to) {
+  const double d = to - v;
+  if (std::abs(d) < 3.0) return v + std::copysign(0.0, d);
+  return v + kTwoPi * std::round(d / kTwoPi);
+}
 
 // The turn of revolute joint j nearest `to` within the limits, if any (else the nearest).
 double turn_within(const Workcell& wc, int j, double v, double to) {
