@@ -21,15 +21,17 @@ char* format_fixed(char* out, double value, int decimals) {
                                                 100000u, 1000000u, 10000000u, 100000000u, 1000000000u};
   if (decimals < 0) decimals = 0;
   if (decimals > 9) decimals = 9;
-  const double scaled = std::round(std::fabs(value) * kPow10[decimals]);
-  if (!std::isfinite(value) || scaled >= 9e15) {
+  const double scaled = std::fabs(value) * kPow10[decimals];
+  if (!std::isfinite(value) || !(scaled < 9e15)) {
     // Outside the integer fast path: fixed notation if it fits into kFixedChars, else the shortest
     // round-trip form ("1e+60", "inf"; at most 24 characters). Never more than kFixedChars bytes.
     const auto fixed = std::to_chars(out, out + kFixedChars, value, std::chars_format::fixed, decimals);
     if (fixed.ec == std::errc()) return fixed.ptr;
     return std::to_chars(out, out + kFixedChars, value).ptr;
   }
-  const auto n = static_cast<std::uint64_t>(scaled);
+  // std::round(scaled) (halves away from zero) in integers: the fraction scaled - n is exact.
+  auto n = static_cast<std::uint64_t>(scaled);
+  if (scaled - static_cast<double>(n) >= 0.5) ++n;
   if (n != 0 && value < 0.0) *out++ = '-';
   std::uint64_t int_part = n / kIntPow10[decimals];
   std::uint64_t frac_part = n % kIntPow10[decimals];
