@@ -14,29 +14,54 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 namespace detail {
 
-bool JtFactor::factor(const Jacobian& J) {
-  Eigen::Matrix<double, kNumJoints, 6> A = J.transpose();
-  for (int k = 0; k < 6; ++k) {
-    // Reflector H_k = I - beta v v^T that maps A(k:9, k) onto alpha e_k.
-    double sigma = 0.0;
-    for (int i = k + 1; i < kNumJoints; ++i) sigma += A(i, k) * A(i, k);
-    const double x0 = A(k, k);
-    const double norm = std::sqrt(x0 * x0 + sigma);
-    const double alpha = x0 > 0.0 ? -norm : norm;
-    V.col(k).setZero();
-    V(k, k) = x0 - alpha;
-    for (int i = k + 1; i < kNumJoints; ++i) V(i, k) = A(i, k);
-    const double vtv = V(k, k) * V(k, k) + sigma;
-    beta[k] = vtv > 0.0 ? 2.0 / vtv : 0.0;
-    A(k, k) = alpha;
-    for (int i = k + 1; i < kNumJoints; ++i) A(i, k) = 0.0;
-    for (int j = k + 1; j < 6; ++j) {
-      double t = 0.0;
-      for (int i = k; i < kNumJoints; ++i) t += V(i, k) * A(i, j);
-      t *= beta[k];
-      for (int i = k; i < kNumJoints; ++i) A(i, j) -= t * V(i, k);
-    }
+namespace {
+
+using JtMatrix = Eigen::Matrix<double, kNumJoints, 6>;
+
+// Reflector H_k = I - beta v v^T that maps A(k:9, k) onto alpha e_k, applied to the columns right of k.
+// k is a template argument so that the loops, of fixed length, unroll (the same operations, in the same
+// order, as loops over a run-time k).
+template <int k>
+void reflect(JtMatrix& A, JtMatrix& V, Eigen::Matrix<double, 6, 1>& beta) {
+  double sigma = 0.0;
+  for (int i = k + 1; i < kNumJoints; ++i) sigma += A(i, k) * A(i, k);
+  const double x0 = A(k, k);
+  const double norm = std::sqrt(x0 * x0 + sigma);
+  const double alpha = x0 > 0.0 ? -norm : norm;
+  V.col(k).setZero();
+  V(k, k) = x0 - alpha;
+  for (int i = k + 1; i < kNumJoints; ++i) V(i, k) = A(i, k);
+  const double vtv = V(k, k) * V(k, k) + sigma;
+  beta[k] = vtv > 0.0 ? 2.0 / vtv : 0.0;
+  A(k, k) = alpha;
+  for (int i = k + 1; i < kNumJoints; ++i) A(i, k) = 0.0;
+  for (int j = k + 1; j < 6; ++j) {
+    double t = 0.0;
+    for (int i = k; i < kNumJoints; ++i) t += V(i, k) * A(i, j);
+    t *= beta[k];
+    for (int i = k; i < kNumJoints; ++i) A(i, j) -= t * V(i, k);
   }
+}
+
+// x <- H_k x.
+template <int k>
+void apply_reflector(const JtMatrix& V, double beta, JointVector& x) {
+  double t = 0.0;
+  for (int i = k; i < kNumJoints; ++i) t += V(i, k) * x[i];
+  t *= beta;
+  for (int i = k; i < kNumJoints; ++i) x[i] -= t * V(i, k);
+}
+
+}  // namespace
+
+bool JtFactor::factor(const Jacobian& J) {
+  JtMatrix A = J.transpose();
+  reflect<0>(A, V, beta);
+  reflect<1>(A, V, beta);
+  reflect<2>(A, V, beta);
+  reflect<3>(A, V, beta);
+  reflect<4>(A, V, beta);
+  reflect<5>(A, V, beta);
   U = A.topRows<6>().triangularView<Eigen::Upper>();
   const Eigen::Matrix<double, 6, 1> d = U.diagonal().cwiseAbs();
   return d.minCoeff() > 1e-12 * d.maxCoeff();
@@ -51,12 +76,12 @@ void JtFactor::solve(const Twist& r, JointVector& x) const {
     x[i] = t / U(i, i);
   }
   // x = Q [y; 0] = H_0 H_1 ... H_5 [y; 0].
-  for (int k = 5; k >= 0; --k) {
-    double t = 0.0;
-    for (int i = k; i < kNumJoints; ++i) t += V(i, k) * x[i];
-    t *= beta[k];
-    for (int i = k; i < kNumJoints; ++i) x[i] -= t * V(i, k);
-  }
+  apply_reflector<5>(V, beta[5], x);
+  apply_reflector<4>(V, beta[4], x);
+  apply_reflector<3>(V, beta[3], x);
+  apply_reflector<2>(V, beta[2], x);
+  apply_reflector<1>(V, beta[1], x);
+  apply_reflector<0>(V, beta[0], x);
 }
 
 }  // namespace detail
