@@ -241,13 +241,23 @@ bool ClsfReader::next_statement(std::string& statement, long& first_line) {
   return true;
 }
 
+namespace {
+
+// to = s[b, e): clear and append, cheaper than the general assign (which must allow overlap).
+void set_text(std::string& to, const std::string& s, std::size_t b, std::size_t e) {
+  to.clear();
+  to.append(s.data() + b, e - b);
+}
+
+}  // namespace
+
 void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec) {
   rec.line = line;
   rec.axis_given = false;
   const std::size_t slash = statement.find('/');
   std::size_t b = 0, e = slash == std::string::npos ? statement.size() : slash;
   trim_range(statement, b, e);
-  rec.major.assign(statement, b, e - b);
+  set_text(rec.major, statement, b, e);
   // Normalise the major word to upper case in place (CLSF is upper case; be lenient).
   for (char& c : rec.major) {
     if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
@@ -257,7 +267,7 @@ void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec)
   if (slash != std::string::npos) {
     std::size_t tb = slash + 1, te = statement.size();
     trim_range(statement, tb, te);
-    rec.text.assign(statement, tb, te - tb);
+    set_text(rec.text, statement, tb, te);
     std::size_t pos = slash + 1;
     if (tb != te) {
       for (;;) {
@@ -268,7 +278,7 @@ void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec)
           fail(line, excerpt(rec.major), "more than " + std::to_string(kMaxClsfArgs) + " arguments");
         if (used == rec.args.size()) rec.args.emplace_back();
         ClsfArg& arg = rec.args[used++];
-        arg.word.assign(statement, ab, ae - ab);
+        set_text(arg.word, statement, ab, ae);
         const char* first = statement.data() + ab;
         const char* last = statement.data() + ae;
         if (first != last && *first == '+') ++first;
