@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 namespace millcell {
 
@@ -15,10 +16,56 @@ std::string format_number(double value) {
   return std::string(buffer, static_cast<std::size_t>(std::clamp(n, 0, static_cast<int>(sizeof buffer) - 1)));
 }
 
+namespace {
+
+// "00" .. "99": two digits at a time.
+constexpr char kPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839404142434445464748495051525354"
+    "555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
+
+// n / 10^D, '.', the D digits of n % 10^D (D a template argument: constant divisors, unrolled digits).
+template <int D>
+char* put_fixed(char* out, std::uint64_t n) {
+  std::uint64_t scale = 1;
+  for (int i = 0; i < D; ++i) scale *= 10;
+  std::uint64_t int_part = n / scale;
+  std::uint64_t frac_part = n % scale;
+  char digits[24];
+  char* d = digits + sizeof digits;
+  while (int_part >= 100) {
+    const char* pair = kPairs + 2 * (int_part % 100);
+    int_part /= 100;
+    *--d = pair[1];
+    *--d = pair[0];
+  }
+  if (int_part >= 10) {
+    *--d = kPairs[2 * int_part + 1];
+    *--d = kPairs[2 * int_part];
+  } else {
+    *--d = static_cast<char>('0' + int_part);
+  }
+  const auto count = static_cast<std::size_t>(digits + sizeof digits - d);
+  std::memcpy(out, d, count);
+  out += count;
+  if (D > 0) {
+    *out++ = '.';
+    int i = D;
+    for (; i >= 2; i -= 2) {
+      const char* pair = kPairs + 2 * (frac_part % 100);
+      frac_part /= 100;
+      out[i - 1] = pair[1];
+      out[i - 2] = pair[0];
+    }
+    if (i == 1) out[0] = static_cast<char>('0' + frac_part);
+    out += D;
+  }
+  return out;
+}
+
+}  // namespace
+
 char* format_fixed(char* out, double value, int decimals) {
   static constexpr double kPow10[] = {1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
-  static constexpr std::uint64_t kIntPow10[] = {1u,      10u,      100u,      1000u,      10000u,
-                                                100000u, 1000000u, 10000000u, 100000000u, 1000000000u};
   if (decimals < 0) decimals = 0;
   if (decimals > 9) decimals = 9;
   const double scaled = std::fabs(value) * kPow10[decimals];
@@ -33,24 +80,18 @@ char* format_fixed(char* out, double value, int decimals) {
   auto n = static_cast<std::uint64_t>(scaled);
   if (scaled - static_cast<double>(n) >= 0.5) ++n;
   if (n != 0 && value < 0.0) *out++ = '-';
-  std::uint64_t int_part = n / kIntPow10[decimals];
-  std::uint64_t frac_part = n % kIntPow10[decimals];
-  char digits[24];
-  int count = 0;
-  do {
-    digits[count++] = static_cast<char>('0' + int_part % 10);
-    int_part /= 10;
-  } while (int_part != 0);
-  while (count > 0) *out++ = digits[--count];
-  if (decimals > 0) {
-    *out++ = '.';
-    for (int i = decimals - 1; i >= 0; --i) {
-      out[i] = static_cast<char>('0' + frac_part % 10);
-      frac_part /= 10;
-    }
-    out += decimals;
+  switch (decimals) {
+    case 0: return put_fixed<0>(out, n);
+    case 1: return put_fixed<1>(out, n);
+    case 2: return put_fixed<2>(out, n);
+    case 3: return put_fixed<3>(out, n);
+    case 4: return put_fixed<4>(out, n);
+    case 5: return put_fixed<5>(out, n);
+    case 6: return put_fixed<6>(out, n);
+    case 7: return put_fixed<7>(out, n);
+    case 8: return put_fixed<8>(out, n);
+    default: return put_fixed<9>(out, n);
   }
-  return out;
 }
 
 std::string format_fixed(double value, int decimals) {
