@@ -101,6 +101,9 @@ ClosedFormArmIk::ClosedFormArmIk(const Workcell& wc) : wc_(wc) {
   l3_ = std::hypot(A3.a, A4.d);
   beta_ = std::atan2(-A4.d, A3.a);
   A_spin_inv_ = dh(wc_.link(kSpin), 0.0).inverse();
+  const double a6 = wc_.link(kA6).alpha;
+  z7_in_8_ = Eigen::Vector3d(0.0, std::sin(a6), std::cos(a6));
+  Rx_minus_a6_ = Eigen::AngleAxisd(-a6, Eigen::Vector3d::UnitX()).toRotationMatrix();
   if (!geometry) return;
   // The sign choices (shoulder, elbow, wrist) that give back HOME from HOME's own tool pose.
   forward_kinematics(wc_, data_, wc_.home());
@@ -139,8 +142,7 @@ ArmIkResult ClosedFormArmIk::solve_on_branch(const Pose& X_BT, double q_table, d
   forward_kinematics_to(wc_, data_, q, kA1);  // only the table and track move the A1 axis
   const Pose X_B2 = data_.X_BF[kA1];          // the frame before A1: its z is the A1 axis
   const Pose X_B8 = X_BT * A_spin_inv_;
-  const double a6 = wc_.link(kA6).alpha;
-  const Eigen::Vector3d z7 = X_B8.linear() * Eigen::Vector3d(0.0, std::sin(a6), std::cos(a6));
+  const Eigen::Vector3d z7 = X_B8.linear() * z7_in_8_;
   const Eigen::Vector3d p_W = X_B8.translation() - wc_.link(kA6).d * z7;  // the wrist centre
   const Eigen::Vector3d w = X_B2.inverse() * p_W;
   // A1: the wrist centre in the plane of the upper arm and forearm.
@@ -167,8 +169,7 @@ ArmIkResult ClosedFormArmIk::solve_on_branch(const Pose& X_BT, double q_table, d
   q[kA4] = q[kA5] = q[kA6] = 0.0;
   // A4..A6: M = R_5^T R_8 Rx(-alpha_6) = Rz(t4) Rx(90) Rz(t5) Rx(90) Rz(t6), the theta constants included.
   forward_kinematics_from(wc_, data_, q, kA1, kA4);  // the frame of A4 from A1..A3 (E2, E1 unchanged)
-  const Eigen::Matrix3d M = data_.X_BF[kA4].linear().transpose() * X_B8.linear() *
-                            Eigen::AngleAxisd(-a6, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d M = data_.X_BF[kA4].linear().transpose() * X_B8.linear() * Rx_minus_a6_;
   const double s5 = wrist_ * std::hypot(M(0, 2), M(1, 2));
   const double t5 = std::atan2(s5, -M(2, 2));
   double t4 = near[kA4] + wc_.link(kA4).theta;
