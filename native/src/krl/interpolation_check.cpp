@@ -17,11 +17,14 @@ namespace {
 struct GreatCircle {
   Eigen::Vector3d z0, n;
   double angle;
+  bool turns;
+  Eigen::Vector3d axis;  // n normalised, once
   GreatCircle(const Eigen::Vector3d& from, const Eigen::Vector3d& to)
-      : z0(from), n(from.cross(to)), angle(std::atan2(n.norm(), from.dot(to))) {}
+      : z0(from), n(from.cross(to)), angle(std::atan2(n.norm(), from.dot(to))), turns(!(n.norm() < 1e-12)),
+        axis(turns ? n.normalized() : n) {}
   Eigen::Vector3d at(double s) const {
-    if (n.norm() < 1e-12) return z0;
-    return Eigen::AngleAxisd(s * angle, n.normalized()) * z0;
+    if (!turns) return z0;
+    return Eigen::AngleAxisd(s * angle, axis) * z0;
   }
 };
 
