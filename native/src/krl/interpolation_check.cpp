@@ -88,15 +88,19 @@ InterpolationFault InterpolationCheck::end_sample(const Pose& X, const JointVect
   if (end_branch_ != branch) return InterpolationFault::kFlip;
   q = q1;
   nearest_turns(q, q_near);
-  return arm_tests(q, q_near, arm_jacobian(*end.frames), &end, joint);
+  return arm_tests(q, q_near, arm_jacobian(*end.frames), &end, joint, true);
 }
 
-bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm, const TrackedEnd* end) const {
+bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm, const TrackedEnd* end, bool at_end) const {
   if (end == nullptr || !(end->s_max > 0.0)) return false;
-  ArmJacobian D = J_arm - arm_jacobian(*end->frames);
-  D.topRows<3>() *= 1.0 / wc_.characteristic_length();  // a bound: the product's rounding is in the margin
   // |s_i(J) - s_i(J_end)| <= ||J - J_end||_2 <= ||D||_F; the margins cover the kernel's 1e-9 and rounding.
-  const double delta = D.norm() * (1.0 + 1e-9) + 1e-300;
+  // J_arm the end's own (finite: its singular values are): D = 0, and delta what D.norm() gives for it.
+  double delta = 1e-300;
+  if (!at_end || !std::isfinite(end->s_min) || !std::isfinite(end->s_max)) {
+    ArmJacobian D = J_arm - arm_jacobian(*end->frames);
+    D.topRows<3>() *= 1.0 / wc_.characteristic_length();  // a bound: the product's rounding is in the margin
+    delta = D.norm() * (1.0 + 1e-9) + 1e-300;
+  }
   const double s_min = end->s_min * (1.0 - 1e-8) - delta;
   const double s_max = end->s_max * (1.0 + 1e-8) + delta;
   return s_min >= tracker_.singular_threshold * s_max;
@@ -105,7 +109,8 @@ bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm, const TrackedE
 // The tests of an arm posture q at a sample after q_near: A1..A6 limits, no jump, not singular (J_arm:
 // proven by the end's singular values, else by the bound or the exact value).
 InterpolationFault InterpolationCheck::arm_tests(const JointVector& q, const JointVector& q_near,
-                                                 const ArmJacobian& J_arm, const TrackedEnd* end, int& joint) const {
+                                                 const ArmJacobian& J_arm, const TrackedEnd* end, int& joint,
+                                                 bool at_end) const {
   double worst = 0.0;
   for (int j = kA1; j <= kA6; ++j) {
     const double over = std::max(wc_.lower()[j] - q[j], q[j] - wc_.upper()[j]);
@@ -121,7 +126,7 @@ InterpolationFault InterpolationCheck::arm_tests(const JointVector& q, const Joi
     return InterpolationFault::kFlip;
   }
   joint = -1;
-  if (!regular_by_end(J_arm, end) &&
+  if (!regular_by_end(J_arm, end, at_end) &&
       !inverse_condition_at_least(J_arm, wc_.characteristic_length(), tracker_.singular_threshold)) {
     return InterpolationFault::kSingular;
   }

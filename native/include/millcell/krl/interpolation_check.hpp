@@ -96,10 +96,11 @@ class InterpolationCheck {
                             JointVector& q, int& joint);
   InterpolationFault end_sample(const Pose& X, const JointVector& q_near, const Branch& branch, const JointVector& q1,
                                 const TrackedEnd& end, JointVector& q, int& joint);
+  // at_end: J_arm is the end's own Jacobian (the end sample).
   InterpolationFault arm_tests(const JointVector& q, const JointVector& q_near, const ArmJacobian& J_arm,
-                               const TrackedEnd* end, int& joint) const;
+                               const TrackedEnd* end, int& joint, bool at_end = false) const;
   // J_arm is provably above the singular threshold by the end's singular values (Weyl).
-  bool regular_by_end(const ArmJacobian& J_arm, const TrackedEnd* end) const;
+  bool regular_by_end(const ArmJacobian& J_arm, const TrackedEnd* end, bool at_end) const;
   // X0_, branch0_ and end_X_ of a motion from q0 to q1; q0's are the last motion's end's when it ended there.
   void ends(const JointVector& q0, const JointVector& q1, const KinematicsData* frames1);
   // The sample whose frames data_ holds collides (capsule: the deepest); checked only where it may.
