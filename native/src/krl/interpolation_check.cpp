@@ -20,7 +20,10 @@ struct GreatCircle {
   bool turns;
   Eigen::Vector3d axis;  // n normalised, once
   GreatCircle(const Eigen::Vector3d& from, const Eigen::Vector3d& to)
-      : z0(from), n(from.cross(to)), angle(std::atan2(n.norm(), from.dot(to))), turns(!(n.norm() < 1e-12)),
+      : z0(from),
+        n(from.cross(to)),
+        angle(std::atan2(n.norm(), from.dot(to))),
+        turns(!(n.norm() < 1e-12)),
         axis(turns ? n.normalized() : n) {}
   Eigen::Vector3d at(double s) const {
     if (!turns) return z0;

@@ -112,7 +112,7 @@ class InterpolationCheck {
   ClosedFormArmIk ik_;
   KinematicsData data_;
   CollisionChecker* collision_ = nullptr;
-  double cos_clear_ = 2.0;  // a sample's tool-axis cosine c >= cos_clear_ is within axis_tolerance
+  double cos_clear_ = 2.0;      // a sample's tool-axis cosine c >= cos_clear_ is within axis_tolerance
   Pose X0_ = Pose::Identity();  // the motion's start and end TCP poses, the start's branch
   Branch branch0_{};
   bool has_end_ = false;  // the last motion's end: posture, TCP pose, branch
