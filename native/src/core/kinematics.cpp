@@ -44,10 +44,14 @@ void chain(const Workcell& wc, KinematicsData& data, const JointVector& q) {
   double d[kNumJoints];
   for (int i = First; i < Last; ++i) {
     const Link& L = wc.link(i);
-    const bool prismatic = L.joint == JointKind::kPrismatic;
-    const double theta = prismatic ? L.theta : L.theta + q[i];
-    d[i] = prismatic ? L.d + q[i] : L.d;
-    detail::sincos(theta, st[i], ct[i]);
+    if (L.joint == JointKind::kPrismatic) {
+      d[i] = L.d + q[i];
+      st[i] = wc.sin_theta0(i);  // sincos(L.theta), once per workcell
+      ct[i] = wc.cos_theta0(i);
+    } else {
+      d[i] = L.d;
+      detail::sincos(L.theta + q[i], st[i], ct[i]);
+    }
   }
   Eigen::Matrix3d R = data.X_BF[First].linear();
   Eigen::Vector3d p = data.X_BF[First].translation();
@@ -96,13 +100,11 @@ Pose spin_free_tcp_pose(const Workcell& wc, const KinematicsData& data) {
   const Link& L = wc.link(kSpin);
   const bool prismatic = L.joint == JointKind::kPrismatic;
   const double q = 0.0;  // the spin, as physical_tcp_pose sets it
-  double st = 0.0;
-  double ct = 0.0;
-  detail::sincos(prismatic ? L.theta : L.theta + q, st, ct);
   const Pose& X_spin = data.X_BF[kSpin];
   Eigen::Matrix3d R = X_spin.linear();
   Eigen::Vector3d p = X_spin.translation();
-  chain_step(wc, kSpin, ct, st, prismatic ? L.d + q : L.d, R, p);
+  // sincos(theta + q) at q = 0: the workcell's own
+  chain_step(wc, kSpin, wc.cos_theta0(kSpin), wc.sin_theta0(kSpin), prismatic ? L.d + q : L.d, R, p);
   Pose X = Pose::Identity();
   X.linear() = R;
   X.translation() = p;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "millcell/core/error.hpp"
+#include "sincos.hpp"
 
 namespace millcell {
 namespace {
@@ -65,6 +66,7 @@ Workcell::Workcell(std::array<Link, kNumJoints> links, JointVector home_axes, do
     }
     cos_alpha_[i] = std::cos(L.alpha);
     sin_alpha_[i] = std::sin(L.alpha);
+    detail::sincos(L.joint == JointKind::kPrismatic ? L.theta : L.theta + 0.0, sin_theta0_[i], cos_theta0_[i]);
     if (L.joint == JointKind::kVirtual) {
       lower_[i] = -kInf;
       upper_[i] = kInf;

@@ -95,6 +95,11 @@ class Workcell {
   /// cos and sin of link i's alpha, computed once (the kinematics' hot path needs them per link).
   double cos_alpha(int i) const { return cos_alpha_[i]; }
   double sin_alpha(int i) const { return sin_alpha_[i]; }
+  /// cos and sin of link i's theta at joint value 0 (theta itself for a prismatic joint, theta + 0 for
+  /// a revolute one), as the kinematics' sincos computes them: constant for the track and the spin free
+  /// frames.
+  double cos_theta0(int i) const { return cos_theta0_[i]; }
+  double sin_theta0(int i) const { return sin_theta0_[i]; }
 
  private:
   std::array<Link, kNumJoints> links_;
@@ -107,6 +112,8 @@ class Workcell {
   JointVector upper_;
   JointVector cos_alpha_;
   JointVector sin_alpha_;
+  JointVector cos_theta0_;
+  JointVector sin_theta0_;
 };
 
 /// The controller axis expected at each chain position.

@@ -77,8 +77,9 @@ class ClosedFormArmIk final : public ArmIk {
   double beta_ = 0.0;  // forearm angle offset
   double l3_ = 0.0;    // forearm length (A3 to the wrist centre)
   Pose A_spin_inv_;    // the spin link's constant transform, inverted (roll 0)
-  Eigen::Vector3d z7_in_8_ = Eigen::Vector3d::UnitZ();       // A6's axis in the flange frame: (0, sin, cos) alpha_6
-  Eigen::Matrix3d Rx_minus_a6_ = Eigen::Matrix3d::Identity();  // Rx(-alpha_6)
+  // A6's axis in the flange frame, (0, sin, cos) of alpha_6, and Rx(-alpha_6): once per workcell
+  Eigen::Vector3d z7_in_8_ = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d Rx_minus_a6_ = Eigen::Matrix3d::Identity();
 };
 
 /// Damped Newton on A1..A6 (E1, E2 and the spin fixed) for the pose of a frame S rigidly attached to
