@@ -97,9 +97,9 @@ InterpolationFault InterpolationCheck::end_sample(const Pose& X, const JointVect
 bool InterpolationCheck::regular_by_end(const ArmJacobian& J_arm, const TrackedEnd* end, bool at_end) const {
   if (end == nullptr || !(end->s_max > 0.0)) return false;
   // |s_i(J) - s_i(J_end)| <= ||J - J_end||_2 <= ||D||_F; the margins cover the kernel's 1e-9 and rounding.
-  // J_arm the end's own (finite: its singular values are): D = 0, and delta what D.norm() gives for it.
+  // J_arm the end's own and finite: D = 0, and delta is what D.norm() gives for it.
   double delta = 1e-300;
-  if (!at_end || !std::isfinite(end->s_min) || !std::isfinite(end->s_max)) {
+  if (!at_end || !J_arm.allFinite()) {
     ArmJacobian D = J_arm - arm_jacobian(*end->frames);
     D.topRows<3>() *= 1.0 / wc_.characteristic_length();  // a bound: the product's rounding is in the margin
     delta = D.norm() * (1.0 + 1e-9) + 1e-300;
