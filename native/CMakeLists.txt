@@ -36,7 +36,7 @@ millcell_layer(io DEPENDS millcell_motion SOURCES
   src/io/staged_file.cpp)
 millcell_layer(krl DEPENDS millcell_io SOURCES
   src/krl/krl_format.cpp src/krl/krl_text.cpp src/krl/krl_coupling.cpp src/krl/krl_pose.cpp src/krl/krl_program.cpp
-  src/krl/krl_motion.cpp src/krl/krl_settings.cpp src/krl/interpolation_check.cpp
+  src/krl/krl_motion.cpp src/krl/krl_settings.cpp src/krl/interpolation_check.cpp src/krl/midpoint_certificate.cpp
   src/krl/cycle_time.cpp)
 millcell_layer(job DEPENDS millcell_motion SOURCES src/job/job_check.cpp src/job/placement.cpp)
 millcell_layer(report DEPENDS millcell_io SOURCES src/report/report.cpp src/report/report_write.cpp src/report/planned_path.cpp

@@ -32,6 +32,7 @@ gtest_discover_tests(millcell_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The krl and post layers: KRL formatting, program writing, cycle time, the interpolation check, the post driver.
 add_executable(millcell_krl_tests native/test_krl_format.cpp native/test_krl_pose.cpp native/test_krl_program.cpp
                native/test_krl_post.cpp native/test_cycle_time.cpp native/test_interpolation_check.cpp
+               native/test_midpoint_certificate.cpp
                native/test_verdict.cpp native/test_post_settings.cpp native/test_arc_path.cpp
                native/test_krl_writer.cpp native/test_summary_sink.cpp native/test_trace_sink.cpp
                native/test_report_sink.cpp native/test_job_collector.cpp native/test_post_collisions.cpp)

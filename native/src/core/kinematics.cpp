@@ -180,7 +180,7 @@ double stretch(const Workcell& wc, const KinematicsData& data) {
 
 Branch branch_of(const KinematicsData& data) { return branch_of(data, data.X_BF[kNumJoints]); }
 
-Branch branch_of(const KinematicsData& data, const Pose& X_BT) {
+BranchGeometry branch_geometry(const KinematicsData& data, const Pose& X_BT) {
   // Joint j turns about the z axis of X_BF[j]: A1 about X_BF[2], A2 about X_BF[3] (its origin is the
   // shoulder), A3 about X_BF[4] (the elbow), the wrist centre is the origin of X_BF[6] (= X_BF[7]).
   const Eigen::Vector3d o_A1 = data.X_BF[kA1].translation();
@@ -188,20 +188,31 @@ Branch branch_of(const KinematicsData& data, const Pose& X_BT) {
   const Eigen::Vector3d p_S = data.X_BF[kA2].translation();
   const Eigen::Vector3d p_E = data.X_BF[kA3].translation();
   const Eigen::Vector3d p_W = data.X_BF[kA5].translation();
-  const Eigen::Vector3d p_T = X_BT.translation();
-  const Eigen::Vector3d z_T = X_BT.linear().col(2);
   auto radial = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d v = p - o_A1;
     return Eigen::Vector3d(v - v.dot(z_A1) * z_A1);
   };
+  BranchGeometry g;
+  g.u_S = radial(p_S);
+  g.w_S = radial(p_W);
+  g.u_E = p_E - p_S;
+  g.w_E = p_W - p_S;
+  g.z_E = data.X_BF[kA2].linear().col(2);
+  g.z4 = data.X_BF[kA4].linear().col(2);
+  g.z5 = data.X_BF[kA5].linear().col(2);
+  g.z6 = data.X_BF[kA6].linear().col(2);
+  g.u_T = p_W - X_BT.translation();
+  g.z_T = X_BT.linear().col(2);
+  return g;
+}
+
+Branch branch_of(const KinematicsData& data, const Pose& X_BT) {
+  const BranchGeometry g = branch_geometry(data, X_BT);
   Branch b;
-  b.shoulder = sign_of(radial(p_S).dot(radial(p_W)));
-  b.elbow = sign_of((p_E - p_S).cross(p_W - p_S).dot(data.X_BF[kA2].linear().col(2)));
-  const Eigen::Vector3d z4 = data.X_BF[kA4].linear().col(2);
-  const Eigen::Vector3d z5 = data.X_BF[kA5].linear().col(2);
-  const Eigen::Vector3d z6 = data.X_BF[kA6].linear().col(2);
-  b.wrist = sign_of(z4.cross(z6).dot(z5));
-  b.spindle = sign_of((p_W - p_T).dot(z_T));
+  b.shoulder = sign_of(g.shoulder());
+  b.elbow = sign_of(g.elbow());
+  b.wrist = sign_of(g.wrist());
+  b.spindle = sign_of(g.spindle());
   return b;
 }
 

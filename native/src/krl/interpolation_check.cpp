@@ -57,7 +57,11 @@ const char* to_string(InterpolationFault fault) {
 }
 
 InterpolationCheck::InterpolationCheck(const Workcell& wc, const TrackerOptions& tracker, InterpolationOptions options)
-    : wc_(wc), tracker_(tracker), opt_(options), ik_(wc) {
+    : wc_(wc),
+      tracker_(tracker),
+      opt_(options),
+      ik_(wc),
+      certificate_(wc, tracker.singular_threshold, options.max_joint_step) {
   // For c >= cos(tol) + 1e-12, acos(c) is below tol by at least 1e-12 / sin(tol), far more than the
   // rounding of cos and acos, for tol in (1e-6, pi / 2); outside that range every sample's acos is taken.
   const double tol = opt_.axis_tolerance;
@@ -201,6 +205,16 @@ void InterpolationCheck::ends(const JointVector& q0, const JointVector& q1, cons
   has_end_ = true;
 }
 
+bool InterpolationCheck::midpoint_proven(const Pose& X, const JointVector& near, const JointVector& q0,
+                                         const JointVector& q1, const TrackedEnd& end) const {
+  // The closed form's sample would also leave the collision checker as it is only where its
+  // clearance_bound proves the sample clear; the end sample must see the same branch.
+  if (!opt_.certify_midpoint || !ik_.supported() || end_branch_ != branch0_) return false;
+  if (collision_ != nullptr && !opt_.skip_clear_samples) return false;
+  const MidpointCase c{q0, q1, *end.frames, end.s_min, end.s_max, end_X_, X, near[kTable], near[kTrack], branch0_};
+  return certificate_.passes(c, collision_);
+}
+
 bool InterpolationCheck::collides(int& capsule) {
   // data_ holds the sample's frames (sample() left them there)
   if (opt_.skip_clear_samples && collision_->clearance_bound(data_) > 0.0) return false;
@@ -260,14 +274,23 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
     near[kTable] = q0[kTable] + s * (q1[kTable] - q0[kTable]);
     near[kTrack] = q0[kTrack] + s * (q1[kTrack] - q0[kTrack]);
     ++out.samples;
-    out.fault = i == n && end != nullptr ? end_sample(X, near, branch, q1, *end, q, out.joint)
-                                         : sample(X, near, branch, end, q, out.joint);
+    // A proven midpoint: the end sample then starts from q1's turns, which the solved midpoint's
+    // nearest turns give up to rounding the certificate's margins cover.
+    const bool proven = i == 1 && n == 2 && end != nullptr && midpoint_proven(X, near, q0, q1, *end);
+    if (proven) {
+      ++certified_;
+      out.fault = InterpolationFault::kNone;
+      q = q1;
+    } else {
+      out.fault = i == n && end != nullptr ? end_sample(X, near, branch, q1, *end, q, out.joint)
+                                           : sample(X, near, branch, end, q, out.joint);
+    }
     if (out.fault == InterpolationFault::kNone) {
       const double c = std::clamp(X.linear().col(2).dot(axis_path.at(s)), -1.0, 1.0);
       c_min = std::min(c_min, c);
       if (c < cos_clear_ && std::acos(c) > opt_.axis_tolerance) out.fault = InterpolationFault::kOffPath;
     }
-    if (out.fault == InterpolationFault::kNone && collision_ != nullptr && i < n && collides(out.capsule)) {
+    if (out.fault == InterpolationFault::kNone && collision_ != nullptr && i < n && !proven && collides(out.capsule)) {
       out.fault = InterpolationFault::kCollision;
     }
     if (out.fault != InterpolationFault::kNone) {

@@ -131,6 +131,7 @@ CollisionChecker::CollisionChecker(const Workcell& wc, CollisionModel model) : w
         group->origin = true;
       } else if (std::find(group->points.begin(), group->points.end(), p) == group->points.end()) {
         group->points.push_back(p);
+        group->extent = std::max(group->extent, p.norm());
       }
     }
   }
@@ -207,6 +208,22 @@ double CollisionChecker::clearance_bound(const KinematicsData& data) const {
     for (const Eigen::Vector3d& p : g.points) moved2 = std::max(moved2, (dR * p + dt).squaredNorm());
   }
   return anchor_distance_ - std::sqrt(moved2) - kClearMargin;
+}
+
+double CollisionChecker::clearance_bound(const KinematicsData& data, const FrameMotion& motion) const {
+  if (!has_anchor_) return -std::numeric_limits<double>::infinity();
+  // Each point of frame g: |X p - X0 p| <= |X1 p - X0 p| + t[g] + r[g] |p| for the posture X near X1.
+  double moved = 0.0;
+  for (const FramePoints& g : bound_points_) {
+    const Pose& X0 = anchor_frames_[g.frame];
+    const Pose& X1 = data.X_BF[g.frame];
+    const Eigen::Matrix3d dR = X1.linear() - X0.linear();
+    const Eigen::Vector3d dt = X1.translation() - X0.translation();
+    double moved2 = g.origin ? dt.squaredNorm() : 0.0;
+    for (const Eigen::Vector3d& p : g.points) moved2 = std::max(moved2, (dR * p + dt).squaredNorm());
+    moved = std::max(moved, std::sqrt(moved2) + motion.t[g.frame] + motion.r[g.frame] * g.extent);
+  }
+  return anchor_distance_ - moved - kClearMargin;
 }
 
 Clearance CollisionChecker::exact(const KinematicsData& data, std::vector<int>* colliding) {

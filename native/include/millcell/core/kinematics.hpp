@@ -80,6 +80,22 @@ struct Branch {
   bool operator!=(const Branch& o) const { return !(*this == o); }
 };
 
+/// The vectors whose signs make the branch (branch_of): shoulder = sign(u_S . w_S), elbow =
+/// sign((u_E x w_E) . z_E), wrist = sign((z4 x z6) . z5), spindle = sign(u_T . z_T). A bound on how far
+/// they move bounds how far the values are from changing sign (MidpointCertificate).
+struct BranchGeometry {
+  Eigen::Vector3d u_S, w_S;       ///< the A2 shoulder's and the wrist centre's offsets from the A1 axis
+  Eigen::Vector3d u_E, w_E, z_E;  ///< shoulder to elbow, shoulder to wrist centre, the A2 axis
+  Eigen::Vector3d z4, z5, z6;     ///< the A4, A5, A6 axes
+  Eigen::Vector3d u_T, z_T;       ///< TCP to wrist centre, the tool axis
+  double shoulder() const { return u_S.dot(w_S); }
+  double elbow() const { return u_E.cross(w_E).dot(z_E); }
+  double wrist() const { return z4.cross(z6).dot(z5); }
+  double spindle() const { return u_T.dot(z_T); }
+};
+/// BranchGeometry of the posture in `data` (after forward_kinematics) with X_BT as its TCP frame.
+BranchGeometry branch_geometry(const KinematicsData& data, const Pose& X_BT);
+
 /// The branch of the posture in `data` (after forward_kinematics).
 Branch branch_of(const KinematicsData& data);
 /// The same with X_BT as the TCP frame in place of data.X_BF[kNumJoints] (e.g. spin_free_tcp_pose).

@@ -21,6 +21,7 @@
 
 #include "millcell/core/kinematics.hpp"
 #include "millcell/core/workcell.hpp"
+#include "millcell/krl/midpoint_certificate.hpp"
 #include "millcell/motion/arm_ik.hpp"
 #include "millcell/motion/collision.hpp"
 #include "millcell/motion/tracker.hpp"
@@ -39,6 +40,10 @@ struct InterpolationOptions {
   /// posture (the LIN's start, checked as a point, or an earlier sample) is clear by more than any capsule
   /// point has moved since (CollisionChecker::clearance_bound). Same results; false: every sample.
   bool skip_clear_samples = true;
+  /// Proves a two-sample LIN's midpoint from its tracked end where bounds allow, instead of solving the
+  /// arm there (MidpointCertificate, docs/TRACKING.md "The midpoint certificate"). Same results; false:
+  /// every sample solved.
+  bool certify_midpoint = true;
 };
 
 enum class InterpolationFault { kNone, kUnreachable, kJointLimit, kFlip, kSingular, kOffPath, kCollision };
@@ -85,6 +90,8 @@ class InterpolationCheck {
   /// Checks every sample against `checker` too (nullptr: no collision check; the caller's, which must
   /// outlive this).
   void set_collision(CollisionChecker* checker) { collision_ = checker; }
+  /// Midpoint samples proven by MidpointCertificate instead of solved, since construction.
+  long certified_midpoints() const { return certified_; }
 
  private:
   // The TCP position at s: the straight line (aux == nullptr) or the circle through aux.
@@ -105,11 +112,16 @@ class InterpolationCheck {
   void ends(const JointVector& q0, const JointVector& q1, const KinematicsData* frames1);
   // The sample whose frames data_ holds collides (capsule: the deepest); checked only where it may.
   bool collides(int& capsule);
+  // The midpoint sample X of a two-sample LIN to the tracked end passes, proven without solving it.
+  bool midpoint_proven(const Pose& X, const JointVector& near, const JointVector& q0, const JointVector& q1,
+                       const TrackedEnd& end) const;
 
   const Workcell& wc_;
   TrackerOptions tracker_;
   InterpolationOptions opt_;
   ClosedFormArmIk ik_;
+  MidpointCertificate certificate_;
+  long certified_ = 0;
   KinematicsData data_;
   CollisionChecker* collision_ = nullptr;
   double cos_clear_ = 2.0;      // a sample's tool-axis cosine c >= cos_clear_ is within axis_tolerance

@@ -6,6 +6,7 @@
 // without them gets default_collision_model(). Distances are signed: < 0 is a penetration [mm].
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -124,6 +125,15 @@ class CollisionChecker {
   /// affinely with its frame, so at most as far as its two end points) minus kClearMargin; -infinity
   /// before any exact check. > 0 proves the posture clear.
   double clearance_bound(const KinematicsData& data) const;
+  /// How far each frame X_BF[g] of `data` may be from the frame of a posture the caller does not compute:
+  /// its points p within t[g] + r[g] |p| of where `data` has them [mm, rad].
+  struct FrameMotion {
+    std::array<double, kNumJoints + 1> t{};
+    std::array<double, kNumJoints + 1> r{};
+  };
+  /// A lower bound on what clearance_bound() gives for any posture whose frames are within `motion` of
+  /// those of `data` (the bound's rounding apart, far below kClearMargin); -infinity before any exact check.
+  double clearance_bound(const KinematicsData& data, const FrameMotion& motion) const;
   /// The same for frames already computed (data.X_BF filled by forward_kinematics).
   Clearance check_frames(const KinematicsData& data, std::vector<int>* colliding = nullptr);
 
@@ -142,6 +152,7 @@ class CollisionChecker {
     std::size_t frame = 0;
     bool origin = false;
     std::vector<Eigen::Vector3d> points;
+    double extent = 0.0;  // the largest |p|
   };
 
   const Workcell& wc_;
