@@ -206,8 +206,9 @@ BranchGeometry branch_geometry(const KinematicsData& data, const Pose& X_BT) {
   return g;
 }
 
-Branch branch_of(const KinematicsData& data, const Pose& X_BT) {
-  const BranchGeometry g = branch_geometry(data, X_BT);
+Branch branch_of(const KinematicsData& data, const Pose& X_BT) { return branch_of(branch_geometry(data, X_BT)); }
+
+Branch branch_of(const BranchGeometry& g) {
   Branch b;
   b.shoulder = sign_of(g.shoulder());
   b.elbow = sign_of(g.elbow());

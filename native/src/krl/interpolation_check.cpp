@@ -196,7 +196,8 @@ void InterpolationCheck::ends(const JointVector& q0, const JointVector& q1, cons
   }
   if (frames1 != nullptr) {
     end_X_ = spin_free_tcp_pose(wc_, *frames1);  // what physical_tcp_pose(q1) computes, bit for bit
-    end_branch_ = branch_of(*frames1, end_X_);
+    end_geometry_ = branch_geometry(*frames1, end_X_);
+    end_branch_ = branch_of(end_geometry_);
   } else {
     end_X_ = physical_tcp_pose(wc_, data_, q1);
     end_branch_ = branch_of(data_);
@@ -211,7 +212,8 @@ bool InterpolationCheck::midpoint_proven(const Pose& X, const JointVector& near,
   // clearance_bound proves the sample clear; the end sample must see the same branch.
   if (!opt_.certify_midpoint || !ik_.supported() || end_branch_ != branch0_) return false;
   if (collision_ != nullptr && !opt_.skip_clear_samples) return false;
-  const MidpointCase c{q0, q1, *end.frames, end.s_min, end.s_max, end_X_, X, near[kTable], near[kTrack], branch0_};
+  const MidpointCase c{q0, q1,           *end.frames,  end.s_min,     end.s_max, end_X_,
+                       X,  near[kTable], near[kTrack], end_geometry_, branch0_};
   return certificate_.passes(c, collision_);
 }
 

@@ -189,7 +189,7 @@ bool MidpointCertificate::passes(const MidpointCase& c, const CollisionChecker* 
   const double hi = s_hi1 + dJ * (1.0 + kRel);
   if (!(lo > 0.0) || !(lo >= 2.0 * threshold_ * hi)) return false;
   const FrameMoves f = frame_moves(a);
-  if (!branch_holds(f, branch_geometry(c.end, c.X_end))) return false;
+  if (!branch_holds(f, c.geometry)) return false;
   return collision == nullptr || collision->clearance_bound(c.end, frame_motion(c, f)) > 1e-6;
 }
 

@@ -100,6 +100,8 @@ BranchGeometry branch_geometry(const KinematicsData& data, const Pose& X_BT);
 Branch branch_of(const KinematicsData& data);
 /// The same with X_BT as the TCP frame in place of data.X_BF[kNumJoints] (e.g. spin_free_tcp_pose).
 Branch branch_of(const KinematicsData& data, const Pose& X_BT);
+/// The branch whose signs `g` holds.
+Branch branch_of(const BranchGeometry& g);
 
 /// Distance from the A2 shoulder to the wrist centre over its largest value |a_A2| + |(a_A3, d_A4)|, for
 /// the posture in `data`: 1 when the arm is stretched.

@@ -131,6 +131,7 @@ class InterpolationCheck {
   JointVector end_q_ = JointVector::Zero();
   Pose end_X_ = Pose::Identity();
   Branch end_branch_{};
+  BranchGeometry end_geometry_{};  // of the tracked end (lin() with its frames)
 };
 
 }  // namespace millcell
