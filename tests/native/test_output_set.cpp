@@ -448,6 +448,32 @@ TEST(OutputSet, NamesThatDifferOnlyInCaseAreRefused) {
   fs::remove_all(dir);
 }
 
+// One run's targets: the same one twice is refused, and so is one in another case, each naming the
+// first; a dropped target may be added again; a thousand parts are told apart (by an index, not by
+// comparing every pair).
+TEST(OutputSet, ARunWritesEachTargetOnce) {
+  const fs::path dir = scratch("once");
+  OutputSet set(dir, "P");
+  for (int i = 0; i < 1000; ++i) put(set.add(dir / ("P_" + std::to_string(1000 + i) + ".src")), "x");
+  auto refusal = [&](const fs::path& target) {
+    try {
+      (void)set.add(target);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal(dir / "P_1500.src"), (dir / "P_1500.src").u8string() + ": written twice by one run");
+  EXPECT_EQ(refusal(dir / "p_1500.SRC"), (dir / "p_1500.SRC").u8string() + ": written by one run beside " +
+                                             (dir / "P_1500.src").u8string() + ", a name that differs only in case");
+  set.drop(dir / "P_1500.src");
+  EXPECT_EQ(refusal(dir / "p_1500.SRC"), "accepted");
+  EXPECT_EQ(refusal(dir / "P_1999.src"), (dir / "P_1999.src").u8string() + ": written twice by one run");
+  EXPECT_EQ(set.targets().size(), 1000U);
+  set.discard();
+  fs::remove_all(dir);
+}
+
 namespace {
 
 // A KrlProgram `name` in `dir` with `lines` body lines, split at 40 lines a part.

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <mutex>
 #include <system_error>
+#include <unordered_map>
 
 #include "millcell/core/error.hpp"
 #include "millcell/io/atomic_file.hpp"
@@ -28,6 +29,9 @@ struct OutputSet::State {
   std::string token;
   std::vector<fs::path> stagings;  // DIR/.NAME~mc-TOKEN, the set's directory first
   std::vector<File> files;
+  // Each file's directory and name in lower case (twin_key): the case twins of one run, without comparing
+  // every pair (a split program of 10^6 points has 800 parts).
+  std::unordered_map<std::string, std::size_t> by_folded_name;
   std::vector<fs::path> removals;
 };
 
@@ -57,6 +61,7 @@ void remove_temporaries(OutputSet::State& s) noexcept {
   for (auto it = s.stagings.rbegin(); it != s.stagings.rend(); ++it) fs::remove_all(*it, ec);
   s.stagings.clear();
   s.files.clear();
+  s.by_folded_name.clear();
   s.removals.clear();
   s.lock.unlock();
 }
@@ -124,6 +129,12 @@ void check_case_twin(const fs::path& target) {
   }
 }
 
+// A target's directory and its name in lower case: two targets of one run with the same key are one
+// file on a case-insensitive file system (and `target` is normal and absolute, so one spelling each).
+std::string twin_key(const fs::path& target) {
+  return utf8_from_path(target.parent_path()) + '\0' + folded(target.filename());
+}
+
 // A target must be a regular file, writable, or nothing yet, and have no twin in another case (checked
 // when added and before the commit).
 void check_target(const fs::path& target) {
@@ -179,6 +190,8 @@ void OutputSet::check_target(const fs::path& target) { millcell::check_target(ta
 
 void OutputSet::check_not_input(const fs::path& target, const std::vector<fs::path>& inputs) {
   std::error_code ec;
+  // A target not there yet (each new part of a split program) is no input: one stat, not two per input.
+  if (inputs.empty() || !fs::exists(fs::status(target, ec))) return;
   for (const fs::path& input : inputs) {
     if (fs::equivalent(target, input, ec) && !ec) {
       throw InputError(shown(target) + ": is the input " + shown(input) +
@@ -274,16 +287,20 @@ fs::path OutputSet::add(const fs::path& target, bool entry) {
       std::atexit(clean_at_exit);
     }
   }
-  for (const State::File& f : state_->files) {
-    if (f.target == t) throw InputError(shown(t) + ": written twice by one run");
-    if (f.target.parent_path() == t.parent_path() && folded(f.target.filename()) == folded(t.filename())) {
-      throw InputError(shown(t) + ": written by one run beside " + shown(f.target) +
-                       ", a name that differs only in case");
-    }
+  const auto [twin, added] = state_->by_folded_name.emplace(twin_key(t), state_->files.size());
+  if (!added) {
+    const fs::path& other = state_->files[twin->second].target;
+    if (other == t) throw InputError(shown(t) + ": written twice by one run");
+    throw InputError(shown(t) + ": written by one run beside " + shown(other) + ", a name that differs only in case");
   }
-  fs::path staged = staging_for(*state_, name_, t.parent_path()) / "new" / t.filename();
-  state_->files.push_back({t, staged, entry});
-  return staged;
+  try {
+    fs::path staged = staging_for(*state_, name_, t.parent_path()) / "new" / t.filename();
+    state_->files.push_back({t, staged, entry});
+    return staged;
+  } catch (...) {
+    state_->by_folded_name.erase(twin);
+    throw;
+  }
 }
 
 void OutputSet::drop(const fs::path& target) {
@@ -296,6 +313,9 @@ void OutputSet::drop(const fs::path& target) {
       std::error_code ec;
       fs::remove(it->staged, ec);
       files.erase(it);
+      // the later files' indices move down by one
+      state_->by_folded_name.clear();
+      for (std::size_t i = 0; i < files.size(); ++i) state_->by_folded_name.emplace(twin_key(files[i].target), i);
       return;
     }
   }

@@ -185,11 +185,11 @@ void KrlProgram::split() {
                      "20 characters (KRL allows 24)");
   }
   // The main calls every part (EXT NAME_nnn( ), NAME_nnn( )) within the same limits; beyond them (or 999) no load.
-  const std::string head = main_header();
-  const std::size_t extra = chunks_ > 1 ? chunks_ : 0;  // EXT lines already in the header
-  const auto base = static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n')) - extra + 1;
+  // The header without its EXT lines (counted with the calls: building them each split was quadratic).
+  const std::string head = main_header(false);
+  const auto base = static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n')) + 1;
   const std::size_t per_part = 2 * (options_.name.size() + 4) + 14;
-  const std::size_t bytes = head.size() - extra * (options_.name.size() + 13) + 5 + per_part * (chunks_ + 1);
+  const std::size_t bytes = head.size() + 5 + per_part * (chunks_ + 1);
   if (chunks_ + 1 > 999 || base + 2 * (chunks_ + 1) > options_.max_lines || bytes > options_.max_bytes) {
     throw InputError(
         "name '" + options_.name + "': the program needs more than " + std::to_string(chunks_) +

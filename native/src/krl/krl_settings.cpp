@@ -75,12 +75,12 @@ void KrlProgram::check_options() const {
   check_coupling(generation_, coupling_of(o));
 }
 
-std::string KrlProgram::main_header() const {
+std::string KrlProgram::main_header(bool ext_lines) const {
   const std::string& name = options_.name;
   std::string head = file_header_text();
   head += "&PARAM TEMPLATE = C:\\KRC\\Roboter\\Template\\vorgabe\r\n&PARAM EDITMASK = *\r\n";
   head += "DEF " + name + "( )\r\n";
-  if (chunks_ > 1) {
+  if (ext_lines && chunks_ > 1) {
     for (std::size_t i = 0; i < chunks_; ++i) head += "EXT " + part_name(name, i) + "( )\r\n";
   }
   head += ";millcell post: " +

@@ -159,7 +159,7 @@ class KrlProgram {
   std::string continued_note() const;
   std::string spindle_interrupt() const;
   std::string interrupt_routines() const;
-  std::string main_header() const;
+  std::string main_header(bool ext_lines = true) const;  // ext_lines false: without the parts' EXT lines
   std::string home_lines(bool last) const;
   void write_main();
   void write_dats();
