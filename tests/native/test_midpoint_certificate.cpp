@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/SVD>
 
-#include "millcell/io/workcell_file.hpp"
+#include "../support/krl_fixtures.hpp"
 #include "millcell/krl/interpolation_check.hpp"
 #include "millcell/krl/midpoint_certificate.hpp"
 #include "millcell/motion/collision.hpp"
@@ -18,11 +18,7 @@ using namespace millcell;
 
 namespace {
 
-const Workcell& cell() {
-  static const Workcell wc =
-      load_workcell(std::string(MILLCELL_SOURCE_DIR) + "/examples/workcells/idf_upv_kr15_2.toml");
-  return wc;
-}
+const Workcell& cell() { return millcell::testing::example(); }
 
 // The end of a LIN as the post hands it over: q1's frames and Jacobian, its homogenised arm Jacobian's
 // extreme singular values.
