@@ -29,9 +29,9 @@ struct OutputSet::State {
   std::string token;
   std::vector<fs::path> stagings;  // DIR/.NAME~mc-TOKEN, the set's directory first
   std::vector<File> files;
-  // Each file's directory and name in lower case (twin_key): the case twins of one run, without comparing
-  // every pair (a split program of 10^6 points has 800 parts).
-  std::unordered_map<std::string, std::size_t> by_folded_name;
+  // Each file's target by its directory and name in lower case (twin_key): the case twins of one run,
+  // without comparing every pair (a split program of 10^6 points has 800 parts).
+  std::unordered_map<std::string, fs::path> by_folded_name;
   std::vector<fs::path> removals;
 };
 
@@ -287,9 +287,9 @@ fs::path OutputSet::add(const fs::path& target, bool entry) {
       std::atexit(clean_at_exit);
     }
   }
-  const auto [twin, added] = state_->by_folded_name.emplace(twin_key(t), state_->files.size());
+  const auto [twin, added] = state_->by_folded_name.emplace(twin_key(t), t);
   if (!added) {
-    const fs::path& other = state_->files[twin->second].target;
+    const fs::path& other = twin->second;
     if (other == t) throw InputError(shown(t) + ": written twice by one run");
     throw InputError(shown(t) + ": written by one run beside " + shown(other) + ", a name that differs only in case");
   }
@@ -313,9 +313,7 @@ void OutputSet::drop(const fs::path& target) {
       std::error_code ec;
       fs::remove(it->staged, ec);
       files.erase(it);
-      // the later files' indices move down by one
-      state_->by_folded_name.clear();
-      for (std::size_t i = 0; i < files.size(); ++i) state_->by_folded_name.emplace(twin_key(files[i].target), i);
+      state_->by_folded_name.erase(twin_key(t));
       return;
     }
   }

@@ -212,8 +212,7 @@ bool InterpolationCheck::midpoint_proven(const Pose& X, const JointVector& near,
   // clearance_bound proves the sample clear; the end sample must see the same branch.
   if (!opt_.certify_midpoint || !ik_.supported() || end_branch_ != branch0_) return false;
   if (collision_ != nullptr && !opt_.skip_clear_samples) return false;
-  const MidpointCase c{q0, q1,           *end.frames,  end.s_min,     end.s_max, end_X_,
-                       X,  near[kTable], near[kTrack], end_geometry_, branch0_};
+  const MidpointCase c{q0, q1, *end.frames, end.s_min, end.s_max, end_X_, X, near[kTable], near[kTrack], end_geometry_};
   return certificate_.passes(c, collision_);
 }
 

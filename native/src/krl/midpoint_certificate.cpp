@@ -126,7 +126,7 @@ CollisionChecker::FrameMotion MidpointCertificate::frame_motion(const MidpointCa
 
 bool MidpointCertificate::passes(const MidpointCase& c, const CollisionChecker* collision) const {
   if (!enabled_ || !(c.s_min > 0.0) || !(c.s_max >= c.s_min)) return false;
-  if (c.branch != home_branch_) return false;  // the closed form solves on HOME's branch alone
+  if (branch_of(c.geometry) != home_branch_) return false;  // the closed form solves on HOME's branch alone
   const double L = wc_.characteristic_length();
   const double s_lo1 = c.s_min * (1.0 - 1e-8);  // the kernel's eigenvalues are within 1e-10 of J_h's
   const double s_hi1 = c.s_max * (1.0 + 1e-8);

@@ -24,8 +24,7 @@ struct MidpointCase {
   const Pose& X_mid;  ///< the sample's TCP pose at s = 1/2
   double table;       ///< E2 and E1 at s = 1/2 (DH units)
   double track;
-  const BranchGeometry& geometry;  ///< branch_geometry of q1 (its frames, X_end)
-  Branch branch;                   ///< the branch of q0 and of q1 (the caller has checked they are one)
+  const BranchGeometry& geometry;  ///< branch_geometry of q1 (its frames, X_end); q0 on its branch (the caller's check)
 };
 
 /// Proves a LIN's midpoint sample from its end (see the file comment). Keeps a reference to the workcell.
