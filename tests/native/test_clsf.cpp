@@ -17,6 +17,8 @@
 #include <map>
 #include <random>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "millcell/core/error.hpp"
 
@@ -454,9 +456,15 @@ TEST(Clsf, NumbersReadAsFromChars) {
     numbers.push_back(n);
   }
   while (numbers.size() % 3 != 0) numbers.emplace_back("1");
+  // Some written with a '+', some with spaces or tabs around them (the one-scan path must stop there).
+  const char* const pads[] = {"", "", "", " ", "\t", "  "};
+  auto written = [&](const std::string& n) {
+    const std::string sign = n[0] != '-' && rng() % 8 == 0 ? "+" : "";
+    return pads[rng() % 6] + sign + n + pads[rng() % 6];
+  };
   std::string text = "TOOL PATH/OP,TOOL,T\n";
   for (std::size_t i = 0; i < numbers.size(); i += 3) {
-    text += "GOTO/" + numbers[i] + "," + numbers[i + 1] + "," + numbers[i + 2] + "\n";
+    text += "GOTO/" + written(numbers[i]) + "," + written(numbers[i + 1]) + "," + written(numbers[i + 2]) + "\n";
   }
   text += "END-OF-PATH\n";
   ClsfReader reader(write_temp("numbers.cls", text));
@@ -470,6 +478,30 @@ TEST(Clsf, NumbersReadAsFromChars) {
       std::from_chars(n.data(), n.data() + n.size(), expected);
       ASSERT_EQ(std::memcmp(&expected, &r.point[k], sizeof(double)), 0) << n << " read as " << r.point[k];
     }
+  }
+}
+
+// Each argument's text is its trimmed text and it is a number exactly when all of it is one: the
+// one-scan path for plain decimals and the std::from_chars path for the rest agree.
+TEST(Clsf, ArgumentsAreTrimmedWordsAndNumbers) {
+  const std::string path = write_temp("args.cls",
+                                      "TOOL PATH/OP,TOOL,T\n"
+                                      "SET/ MODE ,+4.5\t, 1 2,-.5,,7e1 , X9 ,12.,1.2.3,+, -3 ,12AB\n"
+                                      "END-OF-PATH\n");
+  ClsfReader reader(path);
+  ClsfRecord r;
+  ASSERT_TRUE(reader.next(r));
+  ASSERT_TRUE(reader.next(r));
+  ASSERT_EQ(r.kind, ClsfKind::kSet);
+  const std::vector<std::tuple<std::string, bool, double>> expected = {
+      {"MODE", false, 0.0},  {"+4.5", true, 4.5}, {"1 2", false, 0.0}, {"-.5", true, -0.5},
+      {"", false, 0.0},      {"7e1", true, 70.0}, {"X9", false, 0.0},  {"12.", true, 12.0},
+      {"1.2.3", false, 0.0}, {"+", false, 0.0},   {"-3", true, -3.0},  {"12AB", false, 0.0}};
+  ASSERT_EQ(r.args.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(r.args[i].word, std::get<0>(expected[i])) << i;
+    EXPECT_EQ(r.args[i].is_number, std::get<1>(expected[i])) << i;
+    EXPECT_EQ(r.args[i].number, std::get<2>(expected[i])) << i;
   }
 }
 

@@ -32,34 +32,33 @@ void trim_range(const std::string& s, std::size_t& b, std::size_t& e) {
   while (e > b && is_space(s[e - 1])) --e;
 }
 
-// A plain decimal number ("-12.345": a sign, digits and at most one point, no exponent) of at most 19
-// digits whose digits m fit a double exactly (m <= 2^53) with at most 22 after the point: m / 10^k is
-// one correctly rounded division of two exact doubles (Clinger's fast path), so v is the double
-// std::from_chars gives, at a fraction of its cost. False: anything else (std::from_chars decides).
-bool plain_decimal(const char* first, const char* last, double& v) {
+// A plain decimal number ("-12.345": a sign, digits and at most one point, no exponent), scanned from
+// `first` up to the first character that is not part of one (returned). `v` is set, and true returned in
+// `exact`, when it has 1 to 19 digits whose digits m fit a double exactly (m <= 2^53) with at most 22 after
+// the point: m / 10^k is one correctly rounded division of two exact doubles (Clinger's fast path), so v is
+// the double std::from_chars gives, at a fraction of its cost. Else (std::from_chars decides) `exact` is
+// false. The integer and the fraction digits are two loops, so a digit costs one test of its range.
+const char* scan_plain_decimal(const char* first, const char* last, double& v, bool& exact) {
   static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const auto digit = [](char c) { return static_cast<unsigned>(c - '0'); };  // >= 10: not a digit
   const bool negative = first != last && *first == '-';
   if (negative) ++first;
-  std::uint64_t m = 0;
-  int digits = 0;
-  int after_point = -1;  // digits after the point; -1: no point
-  for (; first != last; ++first) {
-    const char c = *first;
-    if (c >= '0' && c <= '9') {
-      if (++digits > 19) return false;
-      m = 10 * m + static_cast<std::uint64_t>(c - '0');
-      if (after_point >= 0) ++after_point;
-    } else if (c == '.' && after_point < 0) {
-      after_point = 0;
-    } else {
-      return false;
-    }
+  std::uint64_t m = 0;  // wraps past 19 digits, which are refused below
+  const char* p = first;
+  for (; p != last && digit(*p) < 10; ++p) m = 10 * m + digit(*p);
+  std::ptrdiff_t digits = p - first;
+  std::ptrdiff_t after_point = 0;
+  if (p != last && *p == '.') {
+    const char* fraction = ++p;
+    for (; p != last && digit(*p) < 10; ++p) m = 10 * m + digit(*p);
+    after_point = p - fraction;
+    digits += after_point;
   }
-  if (digits == 0 || m > (std::uint64_t{1} << 53) || after_point > 22) return false;
-  v = static_cast<double>(m) / kPow10[after_point < 0 ? 0 : after_point];
-  if (negative) v = -v;
-  return true;
+  exact = digits > 0 && digits <= 19 && m <= (std::uint64_t{1} << 53) && after_point <= 22;
+  if (exact)
+    v = negative ? -(static_cast<double>(m) / kPow10[after_point]) : static_cast<double>(m) / kPow10[after_point];
+  return p;
 }
 
 }  // namespace
@@ -249,6 +248,36 @@ void set_text(std::string& to, const std::string& s, std::size_t b, std::size_t 
   to.append(s.data() + b, e - b);
 }
 
+// One argument from `pos` (its text trimmed, its number if it is one): the common case, a plain decimal
+// that ends at a comma or the statement's end (spaces around it), in one scan; anything else as
+// std::from_chars reads the trimmed text. Returns the comma after it, or `end`.
+const char* read_argument(const char* pos, const char* end, ClsfArg& arg) {
+  const char* ab = pos;
+  while (ab != end && is_space(*ab)) ++ab;
+  const char* first = ab != end && *ab == '+' ? ab + 1 : ab;
+  double v = 0.0;
+  bool exact = false;
+  const char* ae = scan_plain_decimal(first, end, v, exact);
+  const char* after = ae;
+  while (after != end && is_space(*after)) ++after;
+  if (!exact || (after != end && *after != ',')) {
+    const void* comma = std::memchr(ab, ',', static_cast<std::size_t>(end - ab));
+    after = comma != nullptr ? static_cast<const char*>(comma) : end;
+    ae = after;
+    while (ae != ab && is_space(ae[-1])) --ae;
+    const auto res = std::from_chars(first, ae, v);
+    exact = ab != ae && res.ptr == ae && (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
+    if (exact && res.ec == std::errc::result_out_of_range) {
+      v = std::strtod(std::string(ab, ae).c_str(), nullptr);  // +-inf on overflow (rejected later), 0 on underflow
+    }
+  }
+  arg.word.clear();
+  arg.word.append(ab, static_cast<std::size_t>(ae - ab));
+  arg.is_number = exact;
+  arg.number = exact ? v : 0.0;
+  return after;
+}
+
 }  // namespace
 
 void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec) {
@@ -268,33 +297,16 @@ void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec)
     std::size_t tb = slash + 1, te = statement.size();
     trim_range(statement, tb, te);
     set_text(rec.text, statement, tb, te);
-    std::size_t pos = slash + 1;
+    const char* const end = statement.data() + statement.size();
+    const char* pos = statement.data() + slash + 1;
     if (tb != te) {
       for (;;) {
-        std::size_t comma = statement.find(',', pos);
-        std::size_t ab = pos, ae = comma == std::string::npos ? statement.size() : comma;
-        trim_range(statement, ab, ae);
         if (used == kMaxClsfArgs)
           fail(line, excerpt(rec.major), "more than " + std::to_string(kMaxClsfArgs) + " arguments");
         if (used == rec.args.size()) rec.args.emplace_back();
         ClsfArg& arg = rec.args[used++];
-        set_text(arg.word, statement, ab, ae);
-        const char* first = statement.data() + ab;
-        const char* last = statement.data() + ae;
-        if (first != last && *first == '+') ++first;
-        double v = 0.0;
-        if (ab != ae && plain_decimal(first, last, v)) {
-          arg.is_number = true;
-        } else {
-          const auto res = std::from_chars(first, last, v);
-          arg.is_number =
-              ab != ae && res.ptr == last && (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
-          if (arg.is_number && res.ec == std::errc::result_out_of_range) {
-            v = std::strtod(arg.word.c_str(), nullptr);  // +-inf on overflow (rejected later), 0 on underflow
-          }
-        }
-        arg.number = arg.is_number ? v : 0.0;
-        if (comma == std::string::npos) break;
+        const char* comma = read_argument(pos, end, arg);
+        if (comma == end) break;
         pos = comma + 1;
       }
     }
