@@ -7,6 +7,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace millcell::detail {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -54,9 +58,32 @@ inline Rotation jacobi_rotation(double b_pq, double d) {
   return {c, t * c};
 }
 
-// B <- G^T B G and V <- V G, G the rotation g in the (p, q) plane; B stays symmetric, so both halves are
-// updated at once, and the 2 x 2 block in closed form. p and q are template arguments so that the loops
-// over the other rows unroll without a test (the same operations, in the same order, as a loop).
+// a <- c a - s b and b <- s a + c b, entry by entry, for two columns a, b of a 6 x 6 matrix: with SSE2
+// two entries at a time, the same products and differences as the scalar loop (no reordering, no fused
+// multiply-add), so the results are bit for bit the same.
+inline void rotate_columns(double* a, double* b, double c, double s) {
+#if defined(__SSE2__)
+  const __m128d vc = _mm_set1_pd(c);
+  const __m128d vs = _mm_set1_pd(s);
+  for (int k = 0; k < 6; k += 2) {
+    const __m128d x = _mm_loadu_pd(a + k);
+    const __m128d y = _mm_loadu_pd(b + k);
+    _mm_storeu_pd(a + k, _mm_sub_pd(_mm_mul_pd(vc, x), _mm_mul_pd(vs, y)));
+    _mm_storeu_pd(b + k, _mm_add_pd(_mm_mul_pd(vs, x), _mm_mul_pd(vc, y)));
+  }
+#else
+  for (int k = 0; k < 6; ++k) {
+    const double x = a[k];
+    const double y = b[k];
+    a[k] = c * x - s * y;
+    b[k] = s * x + c * y;
+  }
+#endif
+}
+
+// B <- G^T B G and V <- V G, G the rotation g in the (p, q) plane. B's columns p and q are rotated (rows
+// p and q of them are then wrong), copied into its rows p and q (B stays symmetric), and the 2 x 2 block
+// set in closed form. p and q are template arguments so that the loops unroll without a test.
 template <int p, int q>
 inline void rotate(Matrix6d& B, Matrix6d& V, Rotation g) {
   const double c = g.c;
@@ -64,12 +91,10 @@ inline void rotate(Matrix6d& B, Matrix6d& V, Rotation g) {
   const double b_pq = B(p, q);
   const double b_pp = B(p, p);
   const double b_qq = B(q, q);
+  rotate_columns(B.col(p).data(), B.col(q).data(), c, s);
   for (int k = 0; k < 6; ++k) {
-    if (k == p || k == q) continue;
-    const double b_kp = B(k, p);
-    const double b_kq = B(k, q);
-    B(k, p) = B(p, k) = c * b_kp - s * b_kq;
-    B(k, q) = B(q, k) = s * b_kp + c * b_kq;
+    B(p, k) = B(k, p);
+    B(q, k) = B(k, q);
   }
   const double cc = c * c;
   const double ss = s * s;
@@ -77,12 +102,7 @@ inline void rotate(Matrix6d& B, Matrix6d& V, Rotation g) {
   B(p, p) = cc * b_pp - cs2 * b_pq + ss * b_qq;
   B(q, q) = ss * b_pp + cs2 * b_pq + cc * b_qq;
   B(p, q) = B(q, p) = c * s * (b_pp - b_qq) + (cc - ss) * b_pq;
-  for (int k = 0; k < 6; ++k) {
-    const double v_kp = V(k, p);
-    const double v_kq = V(k, q);
-    V(k, p) = c * v_kp - s * v_kq;
-    V(k, q) = s * v_kp + c * v_kq;
-  }
+  rotate_columns(V.col(p).data(), V.col(q).data(), c, s);
 }
 
 // The pair (p, q) of a cyclic sweep: rotated if the rotation is needed (kTol); true if it was.
