@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -321,6 +322,52 @@ TEST(CollisionChecker, LowerBoundsFindEveryCollisionTheExactCheckFinds) {
   EXPECT_GT(points, 300);
   EXPECT_GT(bounds, 0);
   EXPECT_GT(collisions, 0);
+}
+
+// The widened bound's pass also gives clearance_bound(data) bit for bit, and a check handed that bound
+// decides, and reports, as one that computes it: along a path into a collision and out of it, with two
+// checkers fed the same postures.
+TEST(CollisionChecker, TheWidenedPassGivesThePlainBound) {
+  const Eigen::Vector3d axis(-0.7044160, -0.7044160, 0.0871557);
+  CollisionModel lazy_model = default_collision_model(moved_cell());
+  lazy_model.exact_clearances = false;
+  CollisionChecker own(moved_cell(), lazy_model), handed(moved_cell(), lazy_model);
+  StartSearch search(moved_cell(), TrackerOptions{});
+  const StartResult start = search.find(Target{Eigen::Vector3d(-450.0, 150.0, 120.0), axis}, moved_cell().home());
+  ASSERT_TRUE(start.found);
+  PathTracker tracker(moved_cell(), TrackerOptions{});
+  tracker.reset(start.q);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 0.01);
+  KinematicsData data;
+  std::vector<int> a, b;
+  int handed_bounds = 0, exact_checks = 0;
+  for (int k = 0; k <= 600; ++k) {
+    const double z = k <= 300 ? 120.0 - 0.5 * k : -30.0 + 0.5 * (k - 300);  // down into the table and up
+    const TrackResult& r = tracker.track(Target{Eigen::Vector3d(-450.0, 150.0 - 0.25 * k, z), axis});
+    if (r.status != TrackStatus::kOk) break;
+    forward_kinematics(moved_cell(), data, r.q);
+    CollisionChecker::FrameMotion motion;
+    for (std::size_t g = 0; g < motion.t.size(); ++g) {
+      motion.t[g] = 10.0 * u(rng);
+      motion.r[g] = u(rng);
+    }
+    double plain = 0.0;
+    const double widened = handed.clearance_bound(data, motion, &plain);
+    const double expected = handed.clearance_bound(data);
+    ASSERT_EQ(std::memcmp(&plain, &expected, sizeof plain), 0) << k;
+    if (std::isfinite(plain)) {
+      EXPECT_LE(widened, plain) << k;
+      ++handed_bounds;
+    }
+    const Clearance c_own = own.check_frames(data, &a), c_handed = handed.check_frames(data, &b, plain);
+    EXPECT_EQ(a, b) << k;
+    EXPECT_EQ(c_own.distance, c_handed.distance) << k;
+    EXPECT_EQ(c_own.capsule, c_handed.capsule) << k;
+    if (c_own.capsule >= 0 || !(c_own.distance > 0.0)) ++exact_checks;
+  }
+  EXPECT_GT(handed_bounds, 300);
+  EXPECT_GT(exact_checks, 10);
 }
 
 }  // namespace

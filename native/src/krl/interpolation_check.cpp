@@ -207,13 +207,13 @@ void InterpolationCheck::ends(const JointVector& q0, const JointVector& q1, cons
 }
 
 bool InterpolationCheck::midpoint_proven(const Pose& X, const JointVector& near, const JointVector& q0,
-                                         const JointVector& q1, const TrackedEnd& end) const {
+                                         const JointVector& q1, const TrackedEnd& end, double& end_bound) const {
   // The closed form's sample would also leave the collision checker as it is only where its
   // clearance_bound proves the sample clear; the end sample must see the same branch.
   if (!opt_.certify_midpoint || !ik_.supported() || end_branch_ != branch0_) return false;
   if (collision_ != nullptr && !opt_.skip_clear_samples) return false;
   const MidpointCase c{q0, q1, *end.frames, end.s_min, end.s_max, end_X_, X, near[kTable], near[kTrack], end_geometry_};
-  return certificate_.passes(c, collision_);
+  return certificate_.passes(c, collision_, &end_bound);
 }
 
 bool InterpolationCheck::collides(int& capsule) {
@@ -277,9 +277,11 @@ InterpolationResult InterpolationCheck::replay(const JointVector& q0, const Join
     ++out.samples;
     // A proven midpoint: the end sample then starts from q1's turns, which the solved midpoint's
     // nearest turns give up to rounding the certificate's margins cover.
-    const bool proven = i == 1 && n == 2 && end != nullptr && midpoint_proven(X, near, q0, q1, *end);
+    double end_bound = std::numeric_limits<double>::quiet_NaN();
+    const bool proven = i == 1 && n == 2 && end != nullptr && midpoint_proven(X, near, q0, q1, *end, end_bound);
     if (proven) {
       ++certified_;
+      out.end_clearance_bound = end_bound;  // the end sample (i = n) does not move the checker's anchor
       out.fault = InterpolationFault::kNone;
       q = q1;
     } else {

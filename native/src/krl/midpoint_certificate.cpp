@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace millcell {
 namespace {
@@ -124,7 +125,8 @@ CollisionChecker::FrameMotion MidpointCertificate::frame_motion(const MidpointCa
   return m;
 }
 
-bool MidpointCertificate::passes(const MidpointCase& c, const CollisionChecker* collision) const {
+bool MidpointCertificate::passes(const MidpointCase& c, const CollisionChecker* collision, double* end_bound) const {
+  if (end_bound != nullptr) *end_bound = std::numeric_limits<double>::quiet_NaN();
   if (!enabled_ || !(c.s_min > 0.0) || !(c.s_max >= c.s_min)) return false;
   if (branch_of(c.geometry) != home_branch_) return false;  // the closed form solves on HOME's branch alone
   const double L = wc_.characteristic_length();
@@ -190,7 +192,7 @@ bool MidpointCertificate::passes(const MidpointCase& c, const CollisionChecker* 
   if (!(lo > 0.0) || !(lo >= 2.0 * threshold_ * hi)) return false;
   const FrameMoves f = frame_moves(a);
   if (!branch_holds(f, c.geometry)) return false;
-  return collision == nullptr || collision->clearance_bound(c.end, frame_motion(c, f)) > 1e-6;
+  return collision == nullptr || collision->clearance_bound(c.end, frame_motion(c, f), end_bound) > 1e-6;
 }
 
 }  // namespace millcell

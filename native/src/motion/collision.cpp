@@ -210,10 +210,15 @@ double CollisionChecker::clearance_bound(const KinematicsData& data) const {
   return anchor_distance_ - std::sqrt(moved2) - kClearMargin;
 }
 
-double CollisionChecker::clearance_bound(const KinematicsData& data, const FrameMotion& motion) const {
-  if (!has_anchor_) return -std::numeric_limits<double>::infinity();
+double CollisionChecker::clearance_bound(const KinematicsData& data, const FrameMotion& motion, double* at_data) const {
+  if (!has_anchor_) {
+    if (at_data != nullptr) *at_data = -std::numeric_limits<double>::infinity();
+    return -std::numeric_limits<double>::infinity();
+  }
   // Each point of frame g: |X p - X0 p| <= |X1 p - X0 p| + t[g] + r[g] |p| for the posture X near X1.
+  // The largest of the squares over every frame is clearance_bound(data)'s (max is exact in any order).
   double moved = 0.0;
+  double moved2_all = 0.0;
   for (const FramePoints& g : bound_points_) {
     const Pose& X0 = anchor_frames_[g.frame];
     const Pose& X1 = data.X_BF[g.frame];
@@ -221,8 +226,10 @@ double CollisionChecker::clearance_bound(const KinematicsData& data, const Frame
     const Eigen::Vector3d dt = X1.translation() - X0.translation();
     double moved2 = g.origin ? dt.squaredNorm() : 0.0;
     for (const Eigen::Vector3d& p : g.points) moved2 = std::max(moved2, (dR * p + dt).squaredNorm());
+    moved2_all = std::max(moved2_all, moved2);
     moved = std::max(moved, std::sqrt(moved2) + motion.t[g.frame] + motion.r[g.frame] * g.extent);
   }
+  if (at_data != nullptr) *at_data = anchor_distance_ - std::sqrt(moved2_all) - kClearMargin;
   return anchor_distance_ - moved - kClearMargin;
 }
 
@@ -257,9 +264,9 @@ double CollisionChecker::capsule_distance(const Capsule& c, const KinematicsData
   return best;
 }
 
-Clearance CollisionChecker::check_frames(const KinematicsData& data, std::vector<int>* colliding) {
+Clearance CollisionChecker::check_frames(const KinematicsData& data, std::vector<int>* colliding, double known_bound) {
   if (!model_.exact_clearances) {
-    const double bound = clearance_bound(data);
+    const double bound = std::isnan(known_bound) ? clearance_bound(data) : known_bound;
     if (bound > 0.0) {  // clear, whatever the exact distance
       if (colliding != nullptr) colliding->clear();
       return Clearance{bound, -1, Obstacle::kNone};

@@ -276,7 +276,7 @@ bool KrlPost::write_lin(long cl_line, std::string_view event, const Target& targ
   count_check(cl_line, c);
   if (c.ok()) {
     summary_.max_axis_deviation = std::max(summary_.max_axis_deviation, c.axis_deviation);
-    return emit(cl_line, event, target, r, false);
+    return emit(cl_line, event, target, r, false, nullptr, -1.0, c.end_clearance_bound);
   }
   // A collision near the end may be the end's own: then that is the failure (emit() would find it).
   if (c.fault == InterpolationFault::kCollision && collision_failure(cl_line, target, r, collisions_.at(r.q, target))) {
@@ -323,14 +323,15 @@ PostPoint KrlPost::post_point(long cl_line, std::string_view event, const Target
 }
 
 bool KrlPost::emit(long cl_line, std::string_view event, const Target& target, const TrackResult& r, bool ptp,
-                   const JointVector* aux, double length) {
+                   const JointVector* aux, double length, double end_bound) {
   // once (or the tracker's), for the collision check and every sink
   if (const KinematicsData* tracked = tracked_frames(r.q)) {
     frames_.X_BF = tracked->X_BF;
   } else {
     forward_kinematics(*wc_, frames_, r.q);
+    end_bound = std::numeric_limits<double>::quiet_NaN();  // of the tracker's frames, not these
   }
-  if (collision_failure(cl_line, target, r, collisions_.at(frames_, target))) return false;
+  if (collision_failure(cl_line, target, r, collisions_.at(frames_, target, {}, end_bound))) return false;
   if ((!has_point_ || ptp) &&
       collision_failure(cl_line, target, r, collisions_.ptp(has_point_ ? last_q_ : wc_->home(), r.q, target))) {
     return false;

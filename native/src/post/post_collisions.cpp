@@ -20,9 +20,10 @@ const std::string& PostCollisions::capsule_name(int i) const {
   return checker_->model().capsules[static_cast<std::size_t>(i)].name;
 }
 
-std::string PostCollisions::at(const KinematicsData& frames, const Target& target, std::string_view where) {
+std::string PostCollisions::at(const KinematicsData& frames, const Target& target, std::string_view where,
+                               double known_bound) {
   if (!checker_) return {};
-  clearance_ = checker_->check_frames(frames, &colliding_);
+  clearance_ = checker_->check_frames(frames, &colliding_, known_bound);
   return colliding_.empty() ? std::string() : posture_text(target, where);
 }
 

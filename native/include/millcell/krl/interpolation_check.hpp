@@ -19,6 +19,8 @@
 // within the limits when both ends do (their sweep is collision-checked: CollisionChecker::check_ptp).
 #pragma once
 
+#include <limits>
+
 #include "millcell/core/kinematics.hpp"
 #include "millcell/core/workcell.hpp"
 #include "millcell/krl/midpoint_certificate.hpp"
@@ -58,6 +60,9 @@ struct InterpolationResult {
   int capsule = -1;             ///< kCollision: the deepest capsule (index into the collision model)
   double axis_deviation = 0.0;  ///< largest tool-axis deviation over the samples [rad]
   int samples = 0;              ///< samples evaluated
+  /// The collision checker's clearance_bound() of the end posture's frames where a proven midpoint
+  /// computed it (the checker's anchor has not moved since), else NaN: the end's own check can use it.
+  double end_clearance_bound = std::numeric_limits<double>::quiet_NaN();
   bool ok() const { return fault == InterpolationFault::kNone; }
 };
 
@@ -113,8 +118,9 @@ class InterpolationCheck {
   // The sample whose frames data_ holds collides (capsule: the deepest); checked only where it may.
   bool collides(int& capsule);
   // The midpoint sample X of a two-sample LIN to the tracked end passes, proven without solving it.
+  // end_bound: as MidpointCertificate::passes.
   bool midpoint_proven(const Pose& X, const JointVector& near, const JointVector& q0, const JointVector& q1,
-                       const TrackedEnd& end) const;
+                       const TrackedEnd& end, double& end_bound) const;
 
   const Workcell& wc_;
   TrackerOptions tracker_;

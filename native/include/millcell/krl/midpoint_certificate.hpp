@@ -40,8 +40,9 @@ class MidpointCertificate {
   /// True: the closed form at the midpoint pose (E2, E1 as given, the spin of q0) reaches it on
   /// `c.branch`, within the A1..A6 limits, within max_joint_step of q0 and of q1, above the singular
   /// threshold, and (with `collision`) CollisionChecker::clearance_bound of its frames is positive; and
-  /// the end sample after it decides as it would after the solved one. False: not proven.
-  bool passes(const MidpointCase& c, const CollisionChecker* collision) const;
+  /// the end sample after it decides as it would after the solved one. False: not proven. `end_bound`
+  /// (if given): set to collision->clearance_bound(c.end) where that was computed on the way, else NaN.
+  bool passes(const MidpointCase& c, const CollisionChecker* collision, double* end_bound = nullptr) const;
 
  private:
   // The arm's joints' moves from q1 (a[k] for A1 + k), and how far they can turn each frame's axes and

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -133,9 +134,12 @@ class CollisionChecker {
   };
   /// A lower bound on what clearance_bound() gives for any posture whose frames are within `motion` of
   /// those of `data` (the bound's rounding apart, far below kClearMargin); -infinity before any exact check.
-  double clearance_bound(const KinematicsData& data, const FrameMotion& motion) const;
-  /// The same for frames already computed (data.X_BF filled by forward_kinematics).
-  Clearance check_frames(const KinematicsData& data, std::vector<int>* colliding = nullptr);
+  /// With `at_data`, also clearance_bound(data), bit for bit, from the same pass over the points.
+  double clearance_bound(const KinematicsData& data, const FrameMotion& motion, double* at_data = nullptr) const;
+  /// The same for frames already computed (data.X_BF filled by forward_kinematics). `known_bound`:
+  /// clearance_bound(data) if the caller has it for these frames and the anchor since (NaN: computed here).
+  Clearance check_frames(const KinematicsData& data, std::vector<int>* colliding = nullptr,
+                         double known_bound = std::numeric_limits<double>::quiet_NaN());
 
   const CollisionModel& model() const { return model_; }
   void set_part_box(const Pose& X_BP, const Eigen::Vector3d& box_min, const Eigen::Vector3d& box_max);

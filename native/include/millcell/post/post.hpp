@@ -4,6 +4,7 @@
 // summary, the trace, the report; a collecting post hands the placed points to a job instead.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -154,9 +155,11 @@ class KrlPost {
   bool interpolation_failure(long cl_line, const InterpolationResult& c, const TrackResult& why, const Target& at);
   bool circ_arc(long cl_line, std::string_view event, const ArcPath& arc, const Eigen::Vector3d& z_P);
   // Hands one tracked point (PTP, LIN or a CIRC through the posture aux) to the sinks; `length` the
-  // motion's path length when not the chord.
+  // motion's path length when not the chord; `end_bound` the collision checker's clearance_bound() of r's
+  // frames if the interpolation check computed it (InterpolationResult::end_clearance_bound).
   bool emit(long cl_line, std::string_view event, const Target& target, const TrackResult& r, bool ptp,
-            const JointVector* aux = nullptr, double length = -1.0);
+            const JointVector* aux = nullptr, double length = -1.0,
+            double end_bound = std::numeric_limits<double>::quiet_NaN());
   // The point the sinks see of posture r at target.
   PostPoint post_point(long cl_line, std::string_view event, const Target& target, const TrackResult& r) const;
   // A collision (text not empty) is the job's failure at target; returns whether there is one.

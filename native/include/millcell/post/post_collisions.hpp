@@ -3,6 +3,7 @@
 // tool tip. Without a collision model nothing collides and no clearance is known.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -28,8 +29,9 @@ class PostCollisions {
 
   /// The collision of the posture whose forward kinematics are `frames`, the tool tip at `target`:
   /// "collision: flange, spindle (deepest: ...) with the tool tip at (x, y, z) mm in {B}" + where, or
-  /// empty when it does not collide.
-  std::string at(const KinematicsData& frames, const Target& target, std::string_view where = {});
+  /// empty when it does not collide. `known_bound`: as CollisionChecker::check_frames.
+  std::string at(const KinematicsData& frames, const Target& target, std::string_view where = {},
+                 double known_bound = std::numeric_limits<double>::quiet_NaN());
   /// The same for posture q (its forward kinematics computed here).
   std::string at(const JointVector& q, const Target& target, std::string_view where = {});
   /// Whether posture q collides (the clearance kept is not changed).
