@@ -1,6 +1,8 @@
 // The cycle-time estimate (cycle_time.hpp) on hand-computable motions: every expected time below is the
 // time law's formula written out (trapezoid: t = L/v + v/a when L >= v^2/a, else 2 sqrt(L/a)).
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -214,4 +216,51 @@ TEST(CycleTime, OrientationLedLinIsSlowedByTheOrientationVelocity) {
   CycleTimeEstimator straight(limits);
   EXPECT_EQ(straight.lin(1, axes(0, 0, 0), axes(0, 0.01, 0), 0.05, v, MotionUse::kCut).scale, 1.0);
   EXPECT_TRUE(straight.estimate().turns.empty());
+}
+
+// Where turn_may_lead() says no, the estimate given no turn is the estimate given the turn, bit for bit:
+// random LINs whose turn and path put the orientation velocity on both sides of leading, nearly equal
+// ones included, at feed and at the rapid velocity, and LINs that do not move the TCP.
+TEST(CycleTime, ATurnThatCannotLeadChangesNothing) {
+  const AxisLimits limits = axis_limits(example());
+  CycleTimeEstimator given(limits), without(limits);
+  std::srand(3);
+  const auto uniform = [] { return std::rand() / (RAND_MAX + 1.0); };
+  int skipped = 0, led = 0;
+  JointVector from = axes(0, 0, 0);
+  for (int i = 0; i < 20000; ++i) {
+    JointVector to = from;
+    for (int j = 0; j < kSpin; ++j) to[j] += 0.5 * (uniform() - 0.5);
+    const double path = i % 50 == 0 ? 0.0 : std::pow(10.0, -3.0 + 3.0 * uniform());
+    const double v = 0.001 + 0.05 * uniform();
+    const double swivel = std::pow(10.0, -4.0 + 4.0 * uniform());
+    const LinTurn turn{swivel, swivel * uniform(), swivel * uniform()};
+    // The bound as the writer has it: a little above the larger angle, sometimes exactly it.
+    const double bound = std::max(turn.swivel, turn.rotation) * (i % 2 == 0 ? 1.0 : 1.0 + 1e-6 * uniform());
+    const MotionUse use = i % 7 == 0 ? MotionUse::kRapid : MotionUse::kCut;
+    const MotionSpeeds a = given.lin(i, from, to, path, v, use, turn);
+    const bool leads = without.turn_may_lead(path, v, bound);
+    const MotionSpeeds b = without.lin(i, from, to, path, v, use, leads ? turn : LinTurn{});
+    if (leads) {
+      ++led;
+    } else {
+      ++skipped;
+    }
+    ASSERT_EQ(a.scale, b.scale) << i;
+    ASSERT_EQ(a.orientation_scale, b.orientation_scale) << i;
+    ASSERT_EQ(a.limiting_axis, b.limiting_axis) << i;
+    ASSERT_EQ(a.speed, b.speed) << i;
+    from = to;
+  }
+  const CycleTime ta = given.estimate(), tb = without.estimate();
+  EXPECT_EQ(ta.total(), tb.total());
+  EXPECT_EQ(ta.max_cut_speed, tb.max_cut_speed);
+  ASSERT_EQ(ta.turns.size(), tb.turns.size());
+  for (std::size_t i = 0; i < ta.turns.size(); ++i) {
+    EXPECT_EQ(CycleTimeEstimator::message(ta.turns[i], limits.orientation),
+              CycleTimeEstimator::message(tb.turns[i], limits.orientation));
+  }
+  EXPECT_GT(skipped, 2000);
+  EXPECT_GT(led, 2000);
+  EXPECT_FALSE(ta.turns.empty());
 }

@@ -1,4 +1,5 @@
 // The controller's time of a cutting LIN (motion_time.hpp): the swing-twist split and the lower bound.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -75,4 +76,25 @@ TEST(MotionTime, CuttingSecondsIsTheLongerBitForBit) {
   }
   EXPECT_GT(feed_led, 10000);
   EXPECT_GT(turn_led, 10000);
+}
+
+// The cheap bound is at least both angles of the split, about every direction: turns from 1e-9 deg to
+// 180 deg about random axes, of random frames.
+TEST(MotionTime, ChangeBoundIsAtLeastBothAngles) {
+  std::srand(11);
+  const auto uniform = [] { return std::rand() / (RAND_MAX + 1.0); };
+  const auto axis = [&] { return Eigen::Vector3d(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5); };
+  double tightest = 1e9;
+  for (int i = 0; i < 100000; ++i) {
+    const Eigen::Matrix3d R0 = about(axis(), 360.0 * uniform());
+    const double deg = i % 3 == 0 ? 180.0 * uniform() : std::pow(10.0, -9.0 + 10.0 * uniform());
+    const Eigen::Matrix3d R1 = R0 * about(axis(), i % 1000 == 0 ? 180.0 : deg);
+    const double bound = orientation_change_bound(R0, R1);
+    for (int direction = 0; direction < 3; ++direction) {
+      const OrientationChange c = orientation_change(R0, R1, direction);
+      ASSERT_GE(bound, std::max(c.swivel, c.rotation)) << i << " " << deg << " " << direction;
+      if (c.swivel > 1.0) tightest = std::min(tightest, bound / c.swivel);
+    }
+  }
+  EXPECT_LT(tightest, 1.01);  // pi sin(theta / 2) / theta of the turn theta: 1 at 180 deg, pi / 2 near 0
 }

@@ -96,6 +96,13 @@ MotionSpeeds CycleTimeEstimator::lin(long cl_line, const JointVector& from, cons
   return m;
 }
 
+bool CycleTimeEstimator::turn_may_lead(double path_mm, double velocity, double turn_bound) const {
+  // lin(): v = min(programmed, path_mm / turn_seconds) with turn_seconds <= turn_bound / orientation
+  // (rounding is monotonic), so path_mm / that >= programmed keeps v = programmed and the scale 1.
+  if (!(path_mm >= kMinPath)) return true;  // axis-led: the turn's time counts
+  return !(path_mm / (turn_bound / limits_.orientation) >= velocity * 1000.0);
+}
+
 // A LIN that does not move the TCP (a reorientation): the TCP is at rest, the leading axis runs at its
 // velocity limit, or slower where the orientation velocity leads. Consecutive ones blend, in the parameter
 // "time of the leading axis at its limit".

@@ -121,12 +121,16 @@ void KrlWriter::time_motion(const PostPoint& p, std::size_t stops, const Eigen::
   // A LIN before any feed runs at the $VEL.CP in force, which the post cannot know: the rapid velocity.
   const double v = p.velocity > 0.0 ? p.velocity : options_.rapid_velocity;
   const double length = p.length >= 0.0 ? p.length : (p.target->p_BT - last_p_BT_).norm();
-  // The turn as the controller sees it: about its tool frame's X axis (KUKA's $TOOL_DIRECTION #X).
-  const OrientationChange turn = orientation_change(last_R_, R, 0);
-  const Eigen::Vector3d& z = p.target->z_BT;
-  const double tool_axis = deg_from_rad(std::atan2(last_z_BT_.cross(z).norm(), last_z_BT_.dot(z)));
-  speeds_ = cycle_.lin(p.cl_line, last_axes_, p.axes, length, v, p.rapid ? MotionUse::kRapid : MotionUse::kCut,
-                       LinTurn{turn.swivel, turn.rotation, tool_axis});
+  // The turn as the controller sees it: about its tool frame's X axis (KUKA's $TOOL_DIRECTION #X); only
+  // where it may lead the motion (else the estimate is the same without it, and its angles cost more
+  // than the rest of the estimate).
+  LinTurn turn;
+  if (cycle_.turn_may_lead(length, v, orientation_change_bound(last_R_, R))) {
+    const OrientationChange c = orientation_change(last_R_, R, 0);
+    const Eigen::Vector3d& z = p.target->z_BT;
+    turn = LinTurn{c.swivel, c.rotation, deg_from_rad(std::atan2(last_z_BT_.cross(z).norm(), last_z_BT_.dot(z)))};
+  }
+  speeds_ = cycle_.lin(p.cl_line, last_axes_, p.axes, length, v, p.rapid ? MotionUse::kRapid : MotionUse::kCut, turn);
 }
 
 // A statement that stops the advance run (docs/KRL.md "Advance run": WAIT, HALT, reading $IN or $POS_ACT,
