@@ -1,11 +1,13 @@
 // The controller's time of a cutting LIN (motion_time.hpp): the swing-twist split and the lower bound.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
 
 #include "millcell/core/conventions.hpp"
+#include "millcell/core/rotation.hpp"
 #include "millcell/motion/motion_time.hpp"
 
 using namespace millcell;
@@ -78,23 +80,32 @@ TEST(MotionTime, CuttingSecondsIsTheLongerBitForBit) {
   EXPECT_GT(turn_led, 10000);
 }
 
-// The cheap bound is at least both angles of the split, about every direction: turns from 1e-9 deg to
-// 180 deg about random axes, of random frames.
-TEST(MotionTime, ChangeBoundIsAtLeastBothAngles) {
+// The angle-sum bound is at least the angle between the two orientations, and so at least both angles of
+// the split about every direction: A, B, C changes from 1e-9 deg to across the +-180 deg seam, of random
+// poses, B near +-90 deg (gimbal lock) too.
+TEST(MotionTime, TurnBoundIsAtLeastBothAngles) {
   std::srand(11);
   const auto uniform = [] { return std::rand() / (RAND_MAX + 1.0); };
-  const auto axis = [&] { return Eigen::Vector3d(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5); };
-  double tightest = 1e9;
+  const auto angle = [&] { return 360.0 * uniform() - 180.0; };
+  int across = 0;
   for (int i = 0; i < 100000; ++i) {
-    const Eigen::Matrix3d R0 = about(axis(), 360.0 * uniform());
-    const double deg = i % 3 == 0 ? 180.0 * uniform() : std::pow(10.0, -9.0 + 10.0 * uniform());
-    const Eigen::Matrix3d R1 = R0 * about(axis(), i % 1000 == 0 ? 180.0 : deg);
-    const double bound = orientation_change_bound(R0, R1);
+    std::array<double, 6> p0{0, 0, 0, angle(), i % 10 == 0 ? 90.0 - 1e-3 * uniform() : 0.5 * angle(), angle()};
+    std::array<double, 6> p1 = p0;
+    for (int k = 3; k < 6; ++k) {
+      const double step = i % 3 == 0 ? 40.0 * (uniform() - 0.5) : std::pow(10.0, -9.0 + 9.0 * uniform());
+      p1[static_cast<std::size_t>(k)] = std::remainder(p0[static_cast<std::size_t>(k)] + step, 360.0);
+    }
+    if (std::abs(p1[3] - p0[3]) > 180.0) ++across;
+    const double bound = turn_bound_deg(p0, p1);
+    const Eigen::Matrix3d R0 = pose_from_xyzabc_deg(p0).linear(), R1 = pose_from_xyzabc_deg(p1).linear();
+    const double whole = deg_from_rad(Eigen::AngleAxisd(R0.transpose() * R1).angle());
+    ASSERT_GE(bound, whole) << i;
     for (int direction = 0; direction < 3; ++direction) {
       const OrientationChange c = orientation_change(R0, R1, direction);
-      ASSERT_GE(bound, std::max(c.swivel, c.rotation)) << i << " " << deg << " " << direction;
-      if (c.swivel > 1.0) tightest = std::min(tightest, bound / c.swivel);
+      ASSERT_GE(bound, std::max(c.swivel, c.rotation)) << i << " " << direction;
     }
   }
-  EXPECT_LT(tightest, 1.01);  // pi sin(theta / 2) / theta of the turn theta: 1 at 180 deg, pi / 2 near 0
+  EXPECT_GT(across, 100);
+  // One angle alone: the bound is that angle's change (and the margin).
+  EXPECT_NEAR(turn_bound_deg({0, 0, 0, 179.0, 10.0, 5.0}, {0, 0, 0, -179.0, 10.0, 5.0}), 2.0, 1e-8);
 }

@@ -46,4 +46,15 @@ std::array<double, 6> xyzabc_deg_from_pose(const Pose& X) {
   return {p.x(), p.y(), p.z(), deg_from_rad(abc[0]), deg_from_rad(abc[1]), deg_from_rad(abc[2])};
 }
 
+double turn_bound_deg(const std::array<double, 6>& xyzabc0, const std::array<double, 6>& xyzabc1) {
+  // Rz(a1) Ry(b1) Rx(c1) is Rz(a0) Ry(b0) Rx(c0) turned three times, by |da|, |db| and |dc| (the angle
+  // metric is invariant under multiplication from either side); the margin covers the matrices' rounding.
+  double sum = 0.0;
+  for (int i = 3; i < 6; ++i) {
+    const double d = std::abs(xyzabc1[i] - xyzabc0[i]);
+    sum += d <= 180.0 ? d : std::abs(std::remainder(d, 360.0));  // remainder is exact
+  }
+  return sum * (1.0 + 1e-9) + 1e-9;
+}
+
 }  // namespace millcell

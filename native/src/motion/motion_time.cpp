@@ -22,13 +22,6 @@ OrientationChange orientation_change(const Eigen::Matrix3d& R0, const Eigen::Mat
   return c;
 }
 
-double orientation_change_bound(const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1) {
-  // theta <= pi sin(theta / 2) (sin x >= 2 x / pi on [0, pi / 2]); the swivel of a direction and the
-  // twist about it are each at most theta.
-  constexpr double kPiOverTwoSqrt2 = 1.1107207345395915;  // pi / (2 sqrt(2))
-  return deg_from_rad(kPiOverTwoSqrt2 * (R1 - R0).norm()) * (1.0 + 1e-6) + 1e-9;
-}
-
 double orientation_seconds_bound(const Eigen::Vector3d& z0, const Eigen::Vector3d& z1, double ori_deg_s) {
   const double phi = std::atan2(z0.cross(z1).norm(), z0.dot(z1));  // [rad]
   const double larger = 2.0 * std::acos(std::sqrt(std::max(0.0, std::cos(0.5 * phi))));

@@ -80,34 +80,33 @@ void KrlWriter::point(const PostPoint& p) {
   const JointVector& q = p.tracked->q;
   const std::size_t stops = program_.exact_stops();
   const E6Pos at = e6pos_from_frames(*wc_, *p.frames, q);
-  const Eigen::Matrix3d R = pose_from_xyzabc_deg(tool_pose(at).xyzabc).linear();
+  const E6Pos tool = tool_pose(at);
   if (p.motion == Motion::kFirst) {
     program_.ptp(e6axis_from_joints(*wc_, q), &at);
   } else if (p.motion == Motion::kPtp) {
-    const E6Pos end = tool_pose(at);
-    program_.ptp(e6axis_from_joints(*wc_, q), &end);
+    program_.ptp(e6axis_from_joints(*wc_, q), &tool);
   } else {
     if (p.velocity > 0.0) program_.velocity(p.velocity);
     if (p.motion == Motion::kCirc) {
-      program_.circ(tool_pose(e6pos_from_joints(*wc_, aux_frames_, *p.aux)), tool_pose(at), e6axis_from_joints(*wc_, q),
+      program_.circ(tool_pose(e6pos_from_joints(*wc_, aux_frames_, *p.aux)), tool, e6axis_from_joints(*wc_, q),
                     !p.rapid);
     } else {
-      program_.lin(tool_pose(at), e6axis_from_joints(*wc_, q), !p.rapid);
+      program_.lin(tool, e6axis_from_joints(*wc_, q), !p.rapid);
     }
   }
-  time_motion(p, stops, R);
+  time_motion(p, stops, tool.xyzabc);
   has_point_ = true;
   last_cl_line_ = p.cl_line;
   last_axes_ = p.axes;
   last_p_BT_ = p.target->p_BT;
   last_z_BT_ = p.target->z_BT;
-  last_R_ = R;
+  last_tool_ = tool.xyzabc;
 }
 
 // The motion just written, for the cycle time: the first one comes from HOME (the program's first PTP).
 // An exact stop the program wrote before it (a part started with a PTP, a LIN or spline block ended at
 // a reversal) ends the blended chain at rest.
-void KrlWriter::time_motion(const PostPoint& p, std::size_t stops, const Eigen::Matrix3d& R) {
+void KrlWriter::time_motion(const PostPoint& p, std::size_t stops, const std::array<double, 6>& tool) {
   const double percent = options_.ptp_velocity;
   if (p.motion == Motion::kFirst) {
     speeds_ = cycle_.ptp(p.cl_line, wc_->axes_from_joints(wc_->home()), p.axes, percent);
@@ -125,8 +124,9 @@ void KrlWriter::time_motion(const PostPoint& p, std::size_t stops, const Eigen::
   // where it may lead the motion (else the estimate is the same without it, and its angles cost more
   // than the rest of the estimate).
   LinTurn turn;
-  if (cycle_.turn_may_lead(length, v, orientation_change_bound(last_R_, R))) {
-    const OrientationChange c = orientation_change(last_R_, R, 0);
+  if (cycle_.turn_may_lead(length, v, turn_bound_deg(last_tool_, tool))) {
+    const OrientationChange c =
+        orientation_change(pose_from_xyzabc_deg(last_tool_).linear(), pose_from_xyzabc_deg(tool).linear(), 0);
     const Eigen::Vector3d& z = p.target->z_BT;
     turn = LinTurn{c.swivel, c.rotation, deg_from_rad(std::atan2(last_z_BT_.cross(z).norm(), last_z_BT_.dot(z)))};
   }

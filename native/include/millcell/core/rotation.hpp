@@ -22,4 +22,9 @@ Pose pose_from_xyzabc_deg(const std::array<double, 6>& xyzabc);
 /// {X, Y, Z [mm], A, B, C [deg]} of a pose, angles in (-180, 180].
 std::array<double, 6> xyzabc_deg_from_pose(const Pose& X);
 
+/// An upper bound on the angle between the orientations of two such poses [deg], without trigonometry:
+/// the sum of the changes of A, B and C (each the nearest turn), since the angle of a product of rotations
+/// is at most the sum of theirs. A swivel of any direction and a twist about it are each at most that angle.
+double turn_bound_deg(const std::array<double, 6>& xyzabc0, const std::array<double, 6>& xyzabc1);
+
 }  // namespace millcell

@@ -21,11 +21,6 @@ struct OrientationChange {
 /// swing-twist split of R0^T R1.
 OrientationChange orientation_change(const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1, int direction);
 
-/// An upper bound on both angles orientation_change() gives for R0, R1 (about any direction) [deg], from
-/// the angle theta of R0^T R1 alone: ||R1 - R0||_F = 2 sqrt(2) sin(theta / 2) >= 2 sqrt(2) theta / pi.
-/// Cheap (no trigonometry), with a margin for the rounding of nearly orthonormal R0, R1.
-double orientation_change_bound(const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1);
-
 /// The least time [s] any controller tool direction and any rotation about the tool axis leave a CP
 /// motion that turns the tool axis from z0 to z1 (unit vectors), at `ori_deg_s` for both swivel and
 /// rotation: a turn of angle phi splits so that the larger part is at least 2 acos(sqrt(cos(phi / 2))),

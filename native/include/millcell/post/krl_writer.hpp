@@ -3,6 +3,7 @@
 // body lines of the .def stop the advance run where the controller's would.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -37,7 +38,8 @@ class KrlWriter final : public PostSink {
 
  private:
   E6Pos tool_pose(E6Pos pos) const;
-  void time_motion(const PostPoint& p, std::size_t stops, const Eigen::Matrix3d& R);
+  // `tool`: the point's E6POS in the controller's tool frame (X, Y, Z, A, B, C).
+  void time_motion(const PostPoint& p, std::size_t stops, const std::array<double, 6>& tool);
 
   std::shared_ptr<const Workcell> wc_;
   KrlOptions options_;
@@ -51,7 +53,7 @@ class KrlWriter final : public PostSink {
   JointVector last_axes_ = JointVector::Zero();  // controller values of the last point
   Eigen::Vector3d last_p_BT_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_z_BT_ = Eigen::Vector3d::UnitZ();
-  Eigen::Matrix3d last_R_ = Eigen::Matrix3d::Identity();  // the last point's controller tool frame in the base
+  std::array<double, 6> last_tool_{};  // the last point's E6POS in the controller's tool frame
 };
 
 }  // namespace millcell
