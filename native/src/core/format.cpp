@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 
 namespace millcell {
 
@@ -30,8 +29,11 @@ char* put_fixed(char* out, std::uint64_t n) {
   for (int i = 0; i < D; ++i) scale *= 10;
   std::uint64_t int_part = n / scale;
   std::uint64_t frac_part = n % scale;
-  char digits[24];
-  char* d = digits + sizeof digits;
+  // The integer part's digits, written from its last one back (no copy through a buffer).
+  int count = 1;
+  for (std::uint64_t rest = int_part; rest >= 10; rest /= 10) ++count;
+  char* d = out + count;
+  out = d;
   while (int_part >= 100) {
     const char* pair = kPairs + 2 * (int_part % 100);
     int_part /= 100;
@@ -44,9 +46,6 @@ char* put_fixed(char* out, std::uint64_t n) {
   } else {
     *--d = static_cast<char>('0' + int_part);
   }
-  const auto count = static_cast<std::size_t>(digits + sizeof digits - d);
-  std::memcpy(out, d, count);
-  out += count;
   if (D > 0) {
     *out++ = '.';
     int i = D;

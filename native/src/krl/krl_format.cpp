@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 
 #include "millcell/core/error.hpp"
 #include "millcell/core/rotation.hpp"
@@ -52,10 +51,11 @@ void check_frame(std::string_view field, const Pose& X) {
 
 namespace {
 
+// The names and separators put between the numbers are a few bytes each: a byte loop, not strlen and a
+// memcpy call per name.
 char* put(char* out, const char* text) {
-  const std::size_t n = std::strlen(text);
-  std::memcpy(out, text, n);
-  return out + n;
+  while (*text != '\0') *out++ = *text++;
+  return out;
 }
 
 }  // namespace
