@@ -324,21 +324,22 @@ PostPoint KrlPost::post_point(long cl_line, std::string_view event, const Target
 
 bool KrlPost::emit(long cl_line, std::string_view event, const Target& target, const TrackResult& r, bool ptp,
                    const JointVector* aux, double length, double end_bound) {
-  // once (or the tracker's), for the collision check and every sink
-  if (const KinematicsData* tracked = tracked_frames(r.q)) {
-    frames_.X_BF = tracked->X_BF;
-  } else {
+  // The tracker's (nothing changes them until the sinks are done), or once here: for the collision check
+  // and every sink.
+  const KinematicsData* frames = tracked_frames(r.q);
+  if (frames == nullptr) {
     forward_kinematics(*wc_, frames_, r.q);
+    frames = &frames_;
     end_bound = std::numeric_limits<double>::quiet_NaN();  // of the tracker's frames, not these
   }
-  if (collision_failure(cl_line, target, r, collisions_.at(frames_, target, {}, end_bound))) return false;
+  if (collision_failure(cl_line, target, r, collisions_.at(*frames, target, {}, end_bound))) return false;
   if ((!has_point_ || ptp) &&
       collision_failure(cl_line, target, r, collisions_.ptp(has_point_ ? last_q_ : wc_->home(), r.q, target))) {
     return false;
   }
   PostPoint p = post_point(cl_line, event, target, r);
   p.motion = !has_point_ ? Motion::kFirst : ptp ? Motion::kPtp : aux != nullptr ? Motion::kCirc : Motion::kLin;
-  p.frames = &frames_;
+  p.frames = frames;
   p.aux = aux;
   p.length = length;
   for (PostSink* sink : sinks_) sink->point(p);

@@ -175,7 +175,7 @@ class KrlPost {
   StartSearch start_;
   InterpolationCheck interpolation_;
   PostCollisions collisions_;
-  KinematicsData frames_;  // of the point being realised: forward kinematics once, for every consumer
+  KinematicsData frames_;  // of a point being realised off the tracker's posture: forward kinematics once
   PostSummary summary_;
   PostFailure failure_;
   // The sinks in the order they see each point: the KRL writer first (the trace and the report show its
