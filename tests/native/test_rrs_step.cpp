@@ -1,6 +1,7 @@
 // Algorithm 2's step (motion/rrs_step): the QR step against the pseudo-inverse formula, the singularity
 // fallback.
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -40,6 +41,45 @@ TEST(RrsStep, QrEqualsPseudoInverseFormula) {
     EXPECT_LT((J * dq - dt).norm(), 1e-12 * cond * (dt.norm() + J.norm() * h.norm()));
   }
   EXPECT_LT(worst, 1e-14);
+}
+
+// The factorisation is the textbook column-by-column Householder QR of J^T, bit for bit (written out
+// here: each column's sigma, reflector, and its dot product with every later column, then that column's
+// update), on 2000 random Jacobians: the row-wise, two-columns-at-a-time order changes no operation.
+TEST(RrsStep, FactorIsTheColumnByColumnHouseholderBitForBit) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Jacobian J;
+    for (int i = 0; i < J.size(); ++i) J.data()[i] = n(rng);
+    detail::JtFactor f;
+    ASSERT_TRUE(f.factor(J));
+    Eigen::Matrix<double, kNumJoints, 6> A = J.transpose(), V = Eigen::Matrix<double, kNumJoints, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> beta;
+    for (int k = 0; k < 6; ++k) {
+      double sigma = 0.0;
+      for (int i = k + 1; i < kNumJoints; ++i) sigma += A(i, k) * A(i, k);
+      const double x0 = A(k, k);
+      const double norm = std::sqrt(x0 * x0 + sigma);
+      const double alpha = x0 > 0.0 ? -norm : norm;
+      V(k, k) = x0 - alpha;
+      for (int i = k + 1; i < kNumJoints; ++i) V(i, k) = A(i, k);
+      const double vtv = V(k, k) * V(k, k) + sigma;
+      beta[k] = vtv > 0.0 ? 2.0 / vtv : 0.0;
+      A(k, k) = alpha;
+      for (int i = k + 1; i < kNumJoints; ++i) A(i, k) = 0.0;
+      for (int j = k + 1; j < 6; ++j) {
+        double t = 0.0;
+        for (int i = k; i < kNumJoints; ++i) t += V(i, k) * A(i, j);
+        t *= beta[k];
+        for (int i = k; i < kNumJoints; ++i) A(i, j) -= t * V(i, k);
+      }
+    }
+    const Eigen::Matrix<double, 6, 6> U = A.topRows<6>().triangularView<Eigen::Upper>();
+    ASSERT_EQ(std::memcmp(f.U.data(), U.data(), sizeof(double) * 36), 0) << trial;
+    ASSERT_EQ(std::memcmp(f.V.data(), V.data(), sizeof(double) * kNumJoints * 6), 0) << trial;
+    ASSERT_EQ(std::memcmp(f.beta.data(), beta.data(), sizeof(double) * 6), 0) << trial;
+  }
 }
 
 // At an exact singularity (rank 5) the QR step refuses, while the damped fallback stays bounded:

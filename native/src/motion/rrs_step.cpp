@@ -8,6 +8,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace millcell {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -17,12 +21,40 @@ namespace detail {
 namespace {
 
 using JtMatrix = Eigen::Matrix<double, kNumJoints, 6>;
+// The matrix being reduced, row-major: J's own layout (J^T copies as it is), and the columns right of k
+// side by side in each row, so that their dot products and updates run row by row over them.
+using ReducedMatrix = Eigen::Matrix<double, kNumJoints, 6, Eigen::RowMajor>;
+
+// For the columns j = first .. 5 of a row a: t[j] += v a[j]. With SSE2 two columns at a time, the same
+// product and sum per column as the scalar loop (no fused multiply-add): bit for bit the same.
+template <int first>
+inline void add_row_terms(const double* a, double v, double* t) {
+  int j = first;
+#if defined(__SSE2__)
+  const __m128d vv = _mm_set1_pd(v);
+  for (; j + 1 < 6; j += 2) _mm_storeu_pd(t + j, _mm_add_pd(_mm_loadu_pd(t + j), _mm_mul_pd(vv, _mm_loadu_pd(a + j))));
+#endif
+  for (; j < 6; ++j) t[j] += v * a[j];
+}
+
+// The same columns: a[j] -= t[j] v.
+template <int first>
+inline void subtract_row_terms(double* a, double v, const double* t) {
+  int j = first;
+#if defined(__SSE2__)
+  const __m128d vv = _mm_set1_pd(v);
+  for (; j + 1 < 6; j += 2) _mm_storeu_pd(a + j, _mm_sub_pd(_mm_loadu_pd(a + j), _mm_mul_pd(_mm_loadu_pd(t + j), vv)));
+#endif
+  for (; j < 6; ++j) a[j] -= t[j] * v;
+}
 
 // Reflector H_k = I - beta v v^T that maps A(k:9, k) onto alpha e_k, applied to the columns right of k.
 // k is a template argument so that the loops, of fixed length, unroll (the same operations, in the same
-// order, as loops over a run-time k).
+// order, as loops over a run-time k). Each column j's dot product t_j = sum_i v_i A(i, j) adds its terms
+// in the order of i, and A(:, j) -= t_j v changes no other column's, so all the dot products first and
+// then all the updates, row by row, is the column-by-column computation bit for bit.
 template <int k>
-void reflect(JtMatrix& A, JtMatrix& V, Eigen::Matrix<double, 6, 1>& beta) {
+void reflect(ReducedMatrix& A, JtMatrix& V, Eigen::Matrix<double, 6, 1>& beta) {
   double sigma = 0.0;
   for (int i = k + 1; i < kNumJoints; ++i) sigma += A(i, k) * A(i, k);
   const double x0 = A(k, k);
@@ -35,12 +67,10 @@ void reflect(JtMatrix& A, JtMatrix& V, Eigen::Matrix<double, 6, 1>& beta) {
   beta[k] = vtv > 0.0 ? 2.0 / vtv : 0.0;
   A(k, k) = alpha;
   for (int i = k + 1; i < kNumJoints; ++i) A(i, k) = 0.0;
-  for (int j = k + 1; j < 6; ++j) {
-    double t = 0.0;
-    for (int i = k; i < kNumJoints; ++i) t += V(i, k) * A(i, j);
-    t *= beta[k];
-    for (int i = k; i < kNumJoints; ++i) A(i, j) -= t * V(i, k);
-  }
+  double t[6] = {};
+  for (int i = k; i < kNumJoints; ++i) add_row_terms<k + 1>(A.row(i).data(), V(i, k), t);
+  for (int j = k + 1; j < 6; ++j) t[j] *= beta[k];
+  for (int i = k; i < kNumJoints; ++i) subtract_row_terms<k + 1>(A.row(i).data(), V(i, k), t);
 }
 
 // x <- H_k x.
@@ -55,7 +85,7 @@ void apply_reflector(const JtMatrix& V, double beta, JointVector& x) {
 }  // namespace
 
 bool JtFactor::factor(const Jacobian& J) {
-  JtMatrix A = J.transpose();
+  ReducedMatrix A = J.transpose();
   reflect<0>(A, V, beta);
   reflect<1>(A, V, beta);
   reflect<2>(A, V, beta);
