@@ -2,6 +2,7 @@
 #include "millcell/core/format.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +23,14 @@ constexpr char kPairs[] =
     "00010203040506070809101112131415161718192021222324252627282930313233343536373839404142434445464748495051525354"
     "555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
 
+// 10^(i + 1) for i = 0 .. 15 (a number's length by comparisons).
+constexpr std::array<std::uint64_t, 16> kTens = [] {
+  std::array<std::uint64_t, 16> t{};
+  std::uint64_t p = 1;
+  for (std::uint64_t& x : t) x = p *= 10;
+  return t;
+}();
+
 // n / 10^D, '.', the D digits of n % 10^D (D a template argument: constant divisors, unrolled digits).
 template <int D>
 char* put_fixed(char* out, std::uint64_t n) {
@@ -29,9 +38,10 @@ char* put_fixed(char* out, std::uint64_t n) {
   for (int i = 0; i < D; ++i) scale *= 10;
   std::uint64_t int_part = n / scale;
   std::uint64_t frac_part = n % scale;
-  // The integer part's digits, written from its last one back (no copy through a buffer).
+  // The integer part's digits, written from its last one back (no copy through a buffer); its length by
+  // comparisons (n < 9e15, so at most 16 digits).
   int count = 1;
-  for (std::uint64_t rest = int_part; rest >= 10; rest /= 10) ++count;
+  while (count < 17 && int_part >= kTens[static_cast<std::size_t>(count - 1)]) ++count;
   char* d = out + count;
   out = d;
   while (int_part >= 100) {
