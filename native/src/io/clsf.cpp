@@ -286,8 +286,9 @@ void ClsfReader::parse(const std::string& statement, long line, ClsfRecord& rec)
   const std::size_t slash = statement.find('/');
   std::size_t b = 0, e = slash == std::string::npos ? statement.size() : slash;
   trim_range(statement, b, e);
-  set_text(rec.major, statement, b, e);
-  // Normalise the major word to upper case in place (CLSF is upper case; be lenient).
+  // The major word in upper case (CLSF is upper case; be lenient). Most records repeat the last one's:
+  // then only its case is normalised again.
+  if (std::string_view(statement).substr(b, e - b) != rec.major) set_text(rec.major, statement, b, e);
   for (char& c : rec.major) {
     if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
   }

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <initializer_list>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -93,7 +94,7 @@ struct Checker {
 };
 
 struct RecordRule {
-  const char* major;
+  std::string_view major;
   ClsfKind kind;
   void (*check)(const Checker&);  // nullptr: the reader's own step (motions, NURBS)
 };
