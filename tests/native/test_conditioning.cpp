@@ -1,6 +1,7 @@
 // The arm's inverse condition number (motion/conditioning): the warm-started value against the SVD, the
 // analytic gradient against finite differences.
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -88,4 +89,20 @@ TEST(ArmConditioning, AnalyticGradientMatchesFiniteDifferences) {
     ++checked;
   }
   EXPECT_GT(checked, 100);
+}
+
+// gram(M) is Eigen's M^T M bit for bit (the kernel's warm start relies on it: the same B, the same
+// rotations), and exactly symmetric, on random matrices of scales from 2^-30 to 2^30.
+TEST(ArmConditioning, GramIsEigensProductBitForBit) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_int_distribution<int> e(-30, 30);
+  for (int trial = 0; trial < 100000; ++trial) {
+    Eigen::Matrix<double, 6, 6> M;
+    for (int i = 0; i < 36; ++i) M.data()[i] = std::ldexp(n(rng), trial % 2 == 0 ? 0 : e(rng));
+    const Eigen::Matrix<double, 6, 6> expected = M.transpose() * M;
+    const Eigen::Matrix<double, 6, 6> g = detail::gram(M);
+    ASSERT_EQ(std::memcmp(g.data(), expected.data(), sizeof(double) * 36), 0) << trial;
+    ASSERT_EQ(g, g.transpose()) << trial;
+  }
 }

@@ -15,6 +15,27 @@ namespace millcell::detail {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+Matrix6d gram(const Matrix6d& M) {
+#if defined(__SSE2__)
+  Matrix6d G;
+  for (int j = 0; j < 6; ++j) {
+    const double* mj = M.col(j).data();
+    const __m128d b0 = _mm_loadu_pd(mj);
+    const __m128d b1 = _mm_loadu_pd(mj + 2);
+    const __m128d b2 = _mm_loadu_pd(mj + 4);
+    for (int i = 0; i <= j; ++i) {
+      const double* mi = M.col(i).data();
+      const __m128d p12 = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(mi + 2), b1), _mm_mul_pd(_mm_loadu_pd(mi + 4), b2));
+      const __m128d p = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(mi), b0), p12);
+      G(i, j) = G(j, i) = _mm_cvtsd_f64(_mm_add_sd(p, _mm_unpackhi_pd(p, p)));
+    }
+  }
+  return G;
+#else
+  return M.transpose() * M;
+#endif
+}
+
 double arm_inv_cond_full(const ArmJacobian& J_arm, double L) {
   ArmJacobian A = J_arm;
   A.topRows<3>() /= L;
@@ -156,8 +177,7 @@ double ArmConditioning::operator()(const ArmJacobian& J_arm, double L) {
   };
   if (calls++ % reseed == 0) return full();
   // Warm start: B = (A V)^T (A V) is nearly diagonal in the last call's eigenvectors V.
-  const Matrix6d AV = A * V;
-  Matrix6d B = AV.transpose() * AV;
+  Matrix6d B = gram(A * V);
   bool rotated = true;
   for (int sweep = 0; sweep < kMaxSweeps && rotated; ++sweep) rotated = jacobi_sweep(B, V);
   if (rotated) return full();

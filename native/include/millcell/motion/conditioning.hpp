@@ -33,6 +33,11 @@ struct ArmConditioning {
 /// Non-zero only for A2..A6: w is invariant to the table, the track, A1 and the spin.
 JointVector arm_inv_cond_gradient(const KinematicsData& data, double L, const ArmConditioning& c);
 
+/// M^T M, bit for bit what Eigen's `M.transpose() * M` gives (each entry's 6-term dot product summed as
+/// Eigen's product sums it: over pairs of rows, p0 + (p1 + p2), then the pair's halves), each entry once
+/// for both halves (the result is exactly symmetric).
+Eigen::Matrix<double, 6, 6> gram(const Eigen::Matrix<double, 6, 6>& M);
+
 /// The same number by a full eigen-decomposition (no warm start).
 double arm_inv_cond_full(const ArmJacobian& J_arm, double L);
 
