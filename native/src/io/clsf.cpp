@@ -256,25 +256,25 @@ const char* read_argument(const char* pos, const char* end, ClsfArg& arg) {
   while (ab != end && is_space(*ab)) ++ab;
   const char* first = ab != end && *ab == '+' ? ab + 1 : ab;
   double v = 0.0;
-  bool exact = false;
-  const char* ae = scan_plain_decimal(first, end, v, exact);
+  bool is_number = false;  // the fast path's exact decimal, else what std::from_chars accepts
+  const char* ae = scan_plain_decimal(first, end, v, is_number);
   const char* after = ae;
   while (after != end && is_space(*after)) ++after;
-  if (!exact || (after != end && *after != ',')) {
+  if (!is_number || (after != end && *after != ',')) {
     const void* comma = std::memchr(ab, ',', static_cast<std::size_t>(end - ab));
     after = comma != nullptr ? static_cast<const char*>(comma) : end;
     ae = after;
     while (ae != ab && is_space(ae[-1])) --ae;
     const auto res = std::from_chars(first, ae, v);
-    exact = ab != ae && res.ptr == ae && (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
-    if (exact && res.ec == std::errc::result_out_of_range) {
+    is_number = ab != ae && res.ptr == ae && (res.ec == std::errc() || res.ec == std::errc::result_out_of_range);
+    if (is_number && res.ec == std::errc::result_out_of_range) {
       v = std::strtod(std::string(ab, ae).c_str(), nullptr);  // +-inf on overflow (rejected later), 0 on underflow
     }
   }
   arg.word.clear();
   arg.word.append(ab, static_cast<std::size_t>(ae - ab));
-  arg.is_number = exact;
-  arg.number = exact ? v : 0.0;
+  arg.is_number = is_number;
+  arg.number = is_number ? v : 0.0;
   return after;
 }
 

@@ -115,7 +115,7 @@ class CycleTimeEstimator {
   MotionSpeeds lin(long cl_line, const JointVector& from, const JointVector& to, double path_mm, double velocity,
                    MotionUse use, const LinTurn& turn = {});
   /// Whether lin()'s result can depend on its turn, for a LIN of `path_mm` at `velocity` whose swivel and
-  /// rotation are at most `turn_bound` [deg] (orientation_change_bound). False: the orientation velocity
+  /// rotation are at most `turn_bound` [deg] (turn_bound_deg). False: the orientation velocity
   /// cannot lead it, and lin() given LinTurn{} returns, and records, the same as given its turn.
   bool turn_may_lead(double path_mm, double velocity, double turn_bound) const;
   /// A synchronous PTP (exact stop) at `percent` (1..100) of the velocity limits.

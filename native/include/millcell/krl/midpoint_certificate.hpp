@@ -37,9 +37,9 @@ class MidpointCertificate {
   /// Whether the workcell has the geometry the bounds assume (A1..A6 and the spin turning, the TCP on the
   /// spin axis); false: passes() never proves anything.
   bool enabled() const { return enabled_; }
-  /// True: the closed form at the midpoint pose (E2, E1 as given, the spin of q0) reaches it on
-  /// `c.branch`, within the A1..A6 limits, within max_joint_step of q0 and of q1, above the singular
-  /// threshold, and (with `collision`) CollisionChecker::clearance_bound of its frames is positive; and
+  /// True: the closed form at the midpoint pose (E2, E1 as given, the spin of q0) reaches it on the
+  /// branch of `c.geometry`, within the A1..A6 limits, within max_joint_step of q0 and of q1, above the
+  /// singular threshold, and (with `collision`) CollisionChecker::clearance_bound of its frames is positive; and
   /// the end sample after it decides as it would after the solved one. False: not proven. `end_bound`
   /// (if given): set to collision->clearance_bound(c.end) where that was computed on the way, else NaN.
   bool passes(const MidpointCase& c, const CollisionChecker* collision, double* end_bound = nullptr) const;
